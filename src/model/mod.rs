@@ -1,0 +1,29 @@
+//! The paper's model: two coupled oscillators on a moving belt with stick-slip friction,
+//! pressing bodies and spring pendulums repelled by Coulomb-like forces, Eq. (1)-(5).
+//!
+//! * [`params`]: the 42 parameters with the Section 2 defaults and validation;
+//! * [`state`]: the layout of the 16-component state vector;
+//! * [`forces`]: every force and geometric term of Eq. (1)-(5) at one state;
+//! * [`rhs`](mod@rhs): the first-order right-hand side of Eq. (1);
+//! * [`energy`]: mechanical energy, damper and friction powers (the energy balance);
+//! * [`observables`]: named derived quantities for output and analysis;
+//! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`].
+//!
+//! This module is pure Rust; the Python binding only converts and calls.
+
+pub mod energy;
+pub mod forces;
+pub mod observables;
+pub mod params;
+pub mod rhs;
+pub mod state;
+pub mod stick_slip;
+
+pub use forces::{normal_forces, Forces};
+pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
+pub use params::{
+    param_doc, ParamDoc, ParamError, ParamKind, Params, N_PARAMS, PARAM_DOCS, PARAM_NAMES,
+};
+pub use rhs::rhs;
+pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};
+pub use stick_slip::{StickSlip, SINGULAR_FRACTION};

@@ -1,0 +1,124 @@
+//! The right-hand side of the paper's equations of motion, Eq. (1), as a first-order system.
+//!
+//! The block and pressing-body equations of Eq. (1) are already solved for their accelerations.
+//! The bob equations `m_i xp_i'' = -Q_ix + F_ix`, `m_i yp_i'' = Q_iy - m_i g + F_iy` are stated
+//! for the bob's Cartesian position `xp_i = x_i + rho_i sin(phi_i)`, `yp_i = -rho_i cos(phi_i)`,
+//! `rho_i = l_i0 + dx_i`, whose second derivatives contain `x_i''`, `rho_i''` and `phi_i''`.
+//! Projecting them onto the radial direction `e_r = (sin phi, -cos phi)` (from pivot to bob) and
+//! the tangential direction `e_phi = (cos phi, sin phi)` gives, with `a = (xp'', yp'')`,
+//!
+//! ```text
+//! a . e_r   = x'' sin(phi) + rho'' - rho phi'^2
+//! a . e_phi = x'' cos(phi) + rho phi'' + 2 rho' phi'
+//! F . e_r   = -T + m g cos(phi) + F_x sin(phi) - F_y cos(phi)
+//! F . e_phi = -m g sin(phi) + F_x cos(phi) + F_y sin(phi)
+//! ```
+//!
+//! where `T = kp dx + cp dx'` is the spring tension (`Q = T (sin phi, cos phi)`), hence
+//!
+//! ```text
+//! dx''  = rho phi'^2 - x'' sin(phi) + (-T + m g cos(phi) + F_x sin(phi) - F_y cos(phi)) / m
+//! phi'' = (-2 rho' phi' - x'' cos(phi) + (-m g sin(phi) + F_x cos(phi) + F_y sin(phi)) / m) / rho
+//! ```
+//!
+//! Because every force of Eq. (1)-(5) depends on positions and velocities only, `x_i''` is known
+//! before the pendulum equations are solved and the system is explicit (no mass-matrix solve).
+
+use super::forces::Forces;
+use super::params::Params;
+use super::state::{
+    DX1_DOT, DX2_DOT, N_DOF, N_STATES, PHI1_DOT, PHI2_DOT, THETA1, THETA1_DOT, THETA2, THETA2_DOT,
+    X1_DOT, X2_DOT,
+};
+
+/// Writes the time derivative of the state `y` into `dydt` (both of length 16, layout of
+/// [`crate::model::state`]).
+///
+/// The first eight components are the velocities `y[8..16]`, the last eight the accelerations
+/// of Eq. (1). Does not allocate.
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline]
+pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
+    // Slicing once lets the compiler drop the bounds checks on the constant indices below.
+    let y = &y[..N_STATES];
+    let dydt = &mut dydt[..N_STATES];
+    let f = Forces::new(p, y);
+
+    dydt[..N_DOF].copy_from_slice(&y[N_DOF..]);
+
+    // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
+    let x1_dd = (f.P - f.P1x + f.Q1x + f.Ffr1) / p.M1;
+    let x2_dd = (-f.P + f.P2x + f.Q2x + f.Ffr2) / p.M2;
+
+    // Eq. (1), pressing bodies: B_i theta_i'' + c_i theta_i' + k_i theta_i = -l_iy P_ix - l_ix P_iy.
+    let theta1_dd =
+        (-p.c1 * y[THETA1_DOT] - p.k1 * y[THETA1] - p.l1y * f.P1x - p.l1x * f.P1y) / p.B1;
+    let theta2_dd =
+        (-p.c2 * y[THETA2_DOT] - p.k2 * y[THETA2] - p.l2y * f.P2x - p.l2x * f.P2y) / p.B2;
+
+    // Eq. (1), bobs, projected on e_r and e_phi (see the module docs).
+    let (dx1_dd, phi1_dd) = bob(
+        x1_dd,
+        f.rho1,
+        y[DX1_DOT],
+        y[PHI1_DOT],
+        f.sin_phi1,
+        f.cos_phi1,
+        f.T1,
+        f.F1x,
+        f.F1y,
+        p.m1,
+        p.g,
+    );
+    let (dx2_dd, phi2_dd) = bob(
+        x2_dd,
+        f.rho2,
+        y[DX2_DOT],
+        y[PHI2_DOT],
+        f.sin_phi2,
+        f.cos_phi2,
+        f.T2,
+        f.F2x,
+        f.F2y,
+        p.m2,
+        p.g,
+    );
+
+    // The derivative of each velocity component is the matching acceleration.
+    dydt[X1_DOT] = x1_dd;
+    dydt[THETA1_DOT] = theta1_dd;
+    dydt[PHI1_DOT] = phi1_dd;
+    dydt[DX1_DOT] = dx1_dd;
+    dydt[X2_DOT] = x2_dd;
+    dydt[THETA2_DOT] = theta2_dd;
+    dydt[PHI2_DOT] = phi2_dd;
+    dydt[DX2_DOT] = dx2_dd;
+}
+
+/// Radial and angular accelerations `(dx'', phi'')` of a spring pendulum whose pivot (the block)
+/// accelerates horizontally with `x_dd`, from the bob equations of Eq. (1).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn bob(
+    x_dd: f64,
+    rho: f64,
+    rho_dot: f64,
+    phi_dot: f64,
+    sin: f64,
+    cos: f64,
+    tension: f64,
+    fx: f64,
+    fy: f64,
+    m: f64,
+    g: f64,
+) -> (f64, f64) {
+    let mg = m * g;
+    let radial = (-tension + mg * cos + fx * sin - fy * cos) / m;
+    let tangential = (-mg * sin + fx * cos + fy * sin) / m;
+    let dx_dd = rho * phi_dot * phi_dot - x_dd * sin + radial;
+    let phi_dd = (-2.0 * rho_dot * phi_dot - x_dd * cos + tangential) / rho;
+    (dx_dd, phi_dd)
+}

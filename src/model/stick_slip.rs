@@ -1,0 +1,94 @@
+//! [`StickSlip`], the paper's model as an ODE system for the generic integrator.
+//!
+//! It plugs the right-hand side of Eq. (1) into [`crate::ode::System`] and tells the integrator
+//! about the model's non-smooth places and singularities: the normal forces `N_1`, `N_2` are
+//! switching functions because the unit step 1(N_i) of Eq. (2) turns friction on and off at their
+//! zeros, and a state with a zero-length pendulum spring (`l_i0 + dx_i -> 0`, where Eq. (1)
+//! divides by the pendulum length) or a bob on its repelling body (`r_i -> 0`, where Eq. (5)
+//! diverges) ends the run with a message instead of NaNs.
+
+use super::forces::{normal_forces, Forces};
+use super::params::{ParamError, Params};
+use super::rhs::rhs;
+use super::state::{DX1, DX2, N_STATES, STATE_NAMES};
+use crate::ode::System;
+
+/// Relative threshold below which a pendulum length `l_i0 + dx_i` (relative to `l_i0`) or a
+/// distance `r_i` (relative to `L_i`) counts as having reached zero.
+pub const SINGULAR_FRACTION: f64 = 1e-6;
+
+/// The two coupled stick-slip oscillators with spring pendulums of Eq. (1)-(5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StickSlip {
+    /// The model parameters. Construct through [`StickSlip::new`] to have them validated.
+    pub params: Params,
+}
+
+impl StickSlip {
+    /// The system with validated parameters.
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+}
+
+impl Default for StickSlip {
+    /// The system with the paper's Section 2 parameters.
+    fn default() -> Self {
+        Self {
+            params: Params::default(),
+        }
+    }
+}
+
+impl System for StickSlip {
+    fn dim(&self) -> usize {
+        N_STATES
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+        // The model is autonomous: the belt moves at constant speed.
+        rhs(&self.params, y, dydt);
+    }
+
+    /// Two switching functions, the normal forces `[N1, N2]` whose zeros switch friction.
+    fn n_switches(&self) -> usize {
+        2
+    }
+
+    fn switches(&self, _t: f64, y: &[f64], out: &mut [f64]) {
+        out[..2].copy_from_slice(&normal_forces(&self.params, y));
+    }
+
+    fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
+        let p = &self.params;
+        // Non-finite values first: every comparison below would be false for NaN.
+        if let Some((i, v)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let name = STATE_NAMES.get(i).copied().unwrap_or("?");
+            return Err(format!(
+                "state component {name} became non-finite ({v}) at t = {t} s"
+            ));
+        }
+        let springs = [(1, p.l10, y[DX1]), (2, p.l20, y[DX2])];
+        for (i, l0, dx) in springs {
+            let length = l0 + dx;
+            if length <= SINGULAR_FRACTION * l0 {
+                return Err(format!(
+                    "pendulum {i} spring length l{i}0 + dx{i} = {length:e} m reached zero at \
+                     t = {t} s"
+                ));
+            }
+        }
+        let f = Forces::new(p, y);
+        let bobs = [(1, p.kappa1, f.r1, p.L1), (2, p.kappa2, f.r2, p.L2)];
+        for (i, kappa, r, depth) in bobs {
+            if kappa > 0.0 && r <= SINGULAR_FRACTION * depth {
+                return Err(format!(
+                    "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa}) at \
+                     t = {t} s"
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,63 @@
+//! Hairer's stiffness test (HNW II, Sec. IV.2, "Automatic stiffness detection"; `dopri5.f` after
+//! label 30).
+//!
+//! On accepted steps the quantity `h_lambda = |h| |f(y_new) - f(y_stage)| / |y_new - y_stage|`
+//! estimates `h` times the dominant eigenvalue of the Jacobian, since both points sit at `t + h`.
+//! The boundary of DOPRI5's stability region on the negative axis is about 3.3; fifteen positive
+//! tests in a row (6 negatives reset the run) mean the step is limited by stability, not accuracy.
+//! For the paper's `tanh(v/eps)` friction this is exactly what happens in stick phases.
+
+/// `h_lambda` above which a test counts as stiff (`dopri5.f`'s `3.25D0`).
+const STABILITY_LIMIT: f64 = 3.25;
+/// Consecutive positive tests that declare the problem stiff (`IASTI.EQ.15`).
+const STIFF_RUN: u32 = 15;
+/// Consecutive negative tests that clear the suspicion (`NONSTI.EQ.6`).
+const NONSTIFF_RUN: u32 = 6;
+
+/// State of the stiffness test across accepted steps.
+#[derive(Debug, Clone, Default)]
+pub struct StiffnessDetector {
+    interval: u64,
+    positive: u32,
+    negative: u32,
+}
+
+impl StiffnessDetector {
+    /// Tests every `interval` accepted steps (and at every step while suspicious); `0` disables.
+    pub fn new(interval: u64) -> Self {
+        Self { interval, positive: 0, negative: 0 }
+    }
+
+    /// Whether the test should run after the `n_accepted`-th accepted step.
+    pub fn due(&self, n_accepted: u64) -> bool {
+        self.interval > 0 && (n_accepted % self.interval == 0 || self.positive > 0)
+    }
+
+    /// Runs the test; returns `true` when the problem has just been found stiff.
+    ///
+    /// `f_new = f(t+h, y_new)`, `f_stage = f(t+h, y_stage)`.
+    pub fn test(&mut self, h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: &[f64]) -> bool {
+        let mut num = 0.0;
+        let mut den = 0.0;
+        for i in 0..y_new.len() {
+            num += (f_new[i] - f_stage[i]).powi(2);
+            den += (y_new[i] - y_stage[i]).powi(2);
+        }
+        let h_lambda = if den > 0.0 { h.abs() * (num / den).sqrt() } else { 0.0 };
+        if h_lambda > STABILITY_LIMIT {
+            self.negative = 0;
+            self.positive += 1;
+            if self.positive == STIFF_RUN {
+                // Start a fresh run so that a long stiff stretch is reported once per episode.
+                self.positive = 0;
+                return true;
+            }
+        } else {
+            self.negative += 1;
+            if self.negative == NONSTIFF_RUN {
+                self.positive = 0;
+            }
+        }
+        false
+    }
+}
