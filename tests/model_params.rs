@@ -106,7 +106,10 @@ fn set_rejects_unknown_names_and_invalid_values_naming_the_field() {
     let mut p = Params::default();
     let err = p.set("mass", 1.0).unwrap_err();
     assert_eq!(err.field, "mass");
-    assert!(err.to_string().starts_with("parameter 'mass' is unknown"), "{err}");
+    assert!(
+        err.to_string().starts_with("parameter 'mass' is unknown"),
+        "{err}"
+    );
     assert_eq!(p.get("mass"), None);
 
     let err = p.set("m1", -1.0).unwrap_err();
@@ -115,7 +118,10 @@ fn set_rejects_unknown_names_and_invalid_values_naming_the_field() {
     assert_eq!(p.m1, 0.4, "a rejected value leaves the field unchanged");
 
     let err = p.set("kappa2", -0.5).unwrap_err();
-    assert_eq!(err.to_string(), "parameter 'kappa2' must be non-negative, got -0.5");
+    assert_eq!(
+        err.to_string(),
+        "parameter 'kappa2' must be non-negative, got -0.5"
+    );
     let err = p.set("v_dr", f64::NAN).unwrap_err();
     assert_eq!(err.to_string(), "parameter 'v_dr' must be finite, got NaN");
     let err = p.set("eps", 0.0).unwrap_err();

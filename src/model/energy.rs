@@ -68,7 +68,7 @@ fn pendulum_parts(p: &Params, y: &[f64], i: usize) -> PendulumEnergy {
     }
 }
 
-/// Kinetic energy [J]: `1/2 M_i x_i'^2 + 1/2 B_i theta_i'^2 + 1/2 m_i |bob velocity|^2`.
+/// Kinetic energy (J): `1/2 M_i x_i'^2 + 1/2 B_i theta_i'^2 + 1/2 m_i |bob velocity|^2`.
 pub fn kinetic(p: &Params, y: &[f64]) -> f64 {
     let blocks = 0.5 * p.M1 * y[X1_DOT] * y[X1_DOT] + 0.5 * p.M2 * y[X2_DOT] * y[X2_DOT];
     let bodies =
@@ -76,7 +76,7 @@ pub fn kinetic(p: &Params, y: &[f64]) -> f64 {
     blocks + bodies + pendulum_parts(p, y, 1).kinetic + pendulum_parts(p, y, 2).kinetic
 }
 
-/// Potential energy [J] of all springs, the bobs' gravity and the repulsion (see the module docs).
+/// Potential energy (J) of all springs, the bobs' gravity and the repulsion (see the module docs).
 pub fn potential(p: &Params, y: &[f64]) -> f64 {
     let coupling = y[X2] - y[X1];
     let s1x = p.l1y * y[THETA1] + y[X1];
@@ -89,27 +89,31 @@ pub fn potential(p: &Params, y: &[f64]) -> f64 {
     springs + pendulum_parts(p, y, 1).potential + pendulum_parts(p, y, 2).potential
 }
 
-/// Mechanical energy [J]: [`kinetic`] + [`potential`].
+/// Mechanical energy (J): [`kinetic`] + [`potential`].
 pub fn mechanical(p: &Params, y: &[f64]) -> f64 {
     kinetic(p, y) + potential(p, y)
 }
 
-/// Energy of pendulum 1 alone [J]: bob kinetic energy, `1/2 kp1 dx1^2`, `m1 g yp1` and
+/// Energy of pendulum 1 alone (J): bob kinetic energy, `1/2 kp1 dx1^2`, `m1 g yp1` and
 /// `kappa1 / r1`. Not conserved even without damping: it exchanges energy with the blocks.
 pub fn pendulum_energy_1(p: &Params, y: &[f64]) -> f64 {
     let e = pendulum_parts(p, y, 1);
     e.kinetic + e.potential
 }
 
-/// Energy of pendulum 2 alone [J]; see [`pendulum_energy_1`].
+/// Energy of pendulum 2 alone (J); see [`pendulum_energy_1`].
 pub fn pendulum_energy_2(p: &Params, y: &[f64]) -> f64 {
     let e = pendulum_parts(p, y, 2);
     e.kinetic + e.potential
 }
 
-/// Power dissipated by all dampers [W], twice the Rayleigh function, always `>= 0`:
-/// `c (x2' - x1')^2 + c1x (l1y theta1' + x1')^2 + c1y (l1x theta1')^2 + c1 theta1'^2
-/// + cp1 dx1'^2` plus the oscillator-2 terms with `(l2y theta2' - x2')`.
+/// Power dissipated by all dampers (W), twice the Rayleigh function, always `>= 0`:
+///
+/// ```text
+/// c (x2' - x1')^2
+///   + c1x (l1y theta1' + x1')^2 + c1y (l1x theta1')^2 + c1 theta1'^2 + cp1 dx1'^2
+///   + c2x (l2y theta2' - x2')^2 + c2y (l2x theta2')^2 + c2 theta2'^2 + cp2 dx2'^2
+/// ```
 pub fn damper_power(p: &Params, y: &[f64]) -> f64 {
     let coupling = y[X2_DOT] - y[X1_DOT];
     let s1x = p.l1y * y[THETA1_DOT] + y[X1_DOT];
@@ -127,7 +131,7 @@ pub fn damper_power(p: &Params, y: &[f64]) -> f64 {
         + p.cp2 * y[DX2_DOT] * y[DX2_DOT]
 }
 
-/// Power of the belt friction on the blocks [W], `Ffr1 x1' + Ffr2 x2'` (Eq. (3)). Positive when
+/// Power of the belt friction on the blocks (W), `Ffr1 x1' + Ffr2 x2'` (Eq. (3)). Positive when
 /// friction pushes a block along its motion (the belt feeding energy in), negative when it
 /// opposes the motion.
 pub fn friction_power(p: &Params, y: &[f64]) -> f64 {

@@ -10,8 +10,8 @@
 
 use super::params::Params;
 use super::state::{
-    DX1, DX1_DOT, DX2, DX2_DOT, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1, X1_DOT,
-    X2, X2_DOT,
+    DX1, DX1_DOT, DX2, DX2_DOT, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1, X1_DOT, X2,
+    X2_DOT,
 };
 
 /// All force and geometry terms of Eq. (1)-(5) at one state, in SI units.
@@ -21,30 +21,30 @@ use super::state::{
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Forces {
-    /// Coupling force between the blocks, `P = k (x2 - x1) + c (x2_dot - x1_dot)` [N].
+    /// Coupling force between the blocks, `P = k (x2 - x1) + c (x2_dot - x1_dot)` (N).
     pub P: f64,
     /// Horizontal force of element `k1x, c1x`:
-    /// `P1x = k1x (l1y theta1 + x1) + c1x (l1y theta1_dot + x1_dot)` [N].
+    /// `P1x = k1x (l1y theta1 + x1) + c1x (l1y theta1_dot + x1_dot)` (N).
     pub P1x: f64,
-    /// Vertical force of element `k1y, c1y`: `P1y = k1y l1x theta1 + c1y l1x theta1_dot` [N].
+    /// Vertical force of element `k1y, c1y`: `P1y = k1y l1x theta1 + c1y l1x theta1_dot` (N).
     pub P1y: f64,
     /// Horizontal force of element `k2x, c2x` (mirrored sign of `x2`):
-    /// `P2x = k2x (l2y theta2 - x2) + c2x (l2y theta2_dot - x2_dot)` [N].
+    /// `P2x = k2x (l2y theta2 - x2) + c2x (l2y theta2_dot - x2_dot)` (N).
     pub P2x: f64,
-    /// Vertical force of element `k2y, c2y`: `P2y = k2y l2x theta2 + c2y l2x theta2_dot` [N].
+    /// Vertical force of element `k2y, c2y`: `P2y = k2y l2x theta2 + c2y l2x theta2_dot` (N).
     pub P2y: f64,
-    /// Tension of pendulum spring 1, `T1 = kp1 dx1 + cp1 dx1_dot` [N] (positive pulls the bob
+    /// Tension of pendulum spring 1, `T1 = kp1 dx1 + cp1 dx1_dot` (N) (positive pulls the bob
     /// towards the block).
     pub T1: f64,
-    /// Tension of pendulum spring 2, `T2 = kp2 dx2 + cp2 dx2_dot` [N].
+    /// Tension of pendulum spring 2, `T2 = kp2 dx2 + cp2 dx2_dot` (N).
     pub T2: f64,
-    /// Horizontal component of the pendulum-1 spring force, `Q1x = T1 sin(phi1)` [N].
+    /// Horizontal component of the pendulum-1 spring force, `Q1x = T1 sin(phi1)` (N).
     pub Q1x: f64,
-    /// Vertical component of the pendulum-1 spring force, `Q1y = T1 cos(phi1)` [N].
+    /// Vertical component of the pendulum-1 spring force, `Q1y = T1 cos(phi1)` (N).
     pub Q1y: f64,
-    /// Horizontal component of the pendulum-2 spring force, `Q2x = T2 sin(phi2)` [N].
+    /// Horizontal component of the pendulum-2 spring force, `Q2x = T2 sin(phi2)` (N).
     pub Q2x: f64,
-    /// Vertical component of the pendulum-2 spring force, `Q2y = T2 cos(phi2)` [N].
+    /// Vertical component of the pendulum-2 spring force, `Q2y = T2 cos(phi2)` (N).
     pub Q2y: f64,
     /// `sin(phi1)`.
     pub sin_phi1: f64,
@@ -54,50 +54,50 @@ pub struct Forces {
     pub sin_phi2: f64,
     /// `cos(phi2)`.
     pub cos_phi2: f64,
-    /// Length of pendulum 1, `rho1 = l10 + dx1` [m].
+    /// Length of pendulum 1, `rho1 = l10 + dx1` (m).
     pub rho1: f64,
-    /// Length of pendulum 2, `rho2 = l20 + dx2` [m].
+    /// Length of pendulum 2, `rho2 = l20 + dx2` (m).
     pub rho2: f64,
-    /// Horizontal bob-1 position, `xp1 = x1 + (l10 + dx1) sin(phi1)` [m].
+    /// Horizontal bob-1 position, `xp1 = x1 + (l10 + dx1) sin(phi1)` (m).
     pub xp1: f64,
-    /// Vertical bob-1 position (belt level is 0), `yp1 = -(l10 + dx1) cos(phi1)` [m].
+    /// Vertical bob-1 position (belt level is 0), `yp1 = -(l10 + dx1) cos(phi1)` (m).
     pub yp1: f64,
-    /// Horizontal bob-2 position, `xp2 = x2 + (l20 + dx2) sin(phi2)` [m].
+    /// Horizontal bob-2 position, `xp2 = x2 + (l20 + dx2) sin(phi2)` (m).
     pub xp2: f64,
-    /// Vertical bob-2 position, `yp2 = -(l20 + dx2) cos(phi2)` [m].
+    /// Vertical bob-2 position, `yp2 = -(l20 + dx2) cos(phi2)` (m).
     pub yp2: f64,
-    /// Horizontal offset of bob 1 from its repelling body at `(0, -L1)`, `r1x = xp1` [m].
+    /// Horizontal offset of bob 1 from its repelling body at `(0, -L1)`, `r1x = xp1` (m).
     pub r1x: f64,
-    /// Vertical offset of bob 1 from its repelling body, `r1y = yp1 + L1` [m].
+    /// Vertical offset of bob 1 from its repelling body, `r1y = yp1 + L1` (m).
     pub r1y: f64,
-    /// Horizontal offset of bob 2 from its repelling body, `r2x = xp2` [m].
+    /// Horizontal offset of bob 2 from its repelling body, `r2x = xp2` (m).
     pub r2x: f64,
-    /// Vertical offset of bob 2 from its repelling body, `r2y = yp2 + L2` [m].
+    /// Vertical offset of bob 2 from its repelling body, `r2y = yp2 + L2` (m).
     pub r2y: f64,
-    /// Distance of bob 1 from its repelling body, `r1 = |(r1x, r1y)|` [m].
+    /// Distance of bob 1 from its repelling body, `r1 = |(r1x, r1y)|` (m).
     pub r1: f64,
-    /// Distance of bob 2 from its repelling body, `r2 = |(r2x, r2y)|` [m].
+    /// Distance of bob 2 from its repelling body, `r2 = |(r2x, r2y)|` (m).
     pub r2: f64,
-    /// Repelling force on bob 1, `F1x = kappa1 r1x / r1^3` (Eq. (5)) [N]; exactly 0 when
+    /// Repelling force on bob 1, `F1x = kappa1 r1x / r1^3` (Eq. (5)) (N); exactly 0 when
     /// `kappa1 == 0`.
     pub F1x: f64,
-    /// Repelling force on bob 1, `F1y = kappa1 r1y / r1^3` (Eq. (5)) [N].
+    /// Repelling force on bob 1, `F1y = kappa1 r1y / r1^3` (Eq. (5)) (N).
     pub F1y: f64,
-    /// Repelling force on bob 2, `F2x = kappa2 r2x / r2^3` (Eq. (5)) [N].
+    /// Repelling force on bob 2, `F2x = kappa2 r2x / r2^3` (Eq. (5)) (N).
     pub F2x: f64,
-    /// Repelling force on bob 2, `F2y = kappa2 r2y / r2^3` (Eq. (5)) [N].
+    /// Repelling force on bob 2, `F2y = kappa2 r2y / r2^3` (Eq. (5)) (N).
     pub F2y: f64,
-    /// Normal force between block 1 and the belt, `N1 = M1 g + P1y + Q1y` [N].
+    /// Normal force between block 1 and the belt, `N1 = M1 g + P1y + Q1y` (N).
     pub N1: f64,
-    /// Normal force between block 2 and the belt, `N2 = M2 g + P2y + Q2y` [N].
+    /// Normal force between block 2 and the belt, `N2 = M2 g + P2y + Q2y` (N).
     pub N2: f64,
-    /// Belt velocity relative to block 1, `v_rel1 = v_dr - x1_dot` [m/s].
+    /// Belt velocity relative to block 1, `v_rel1 = v_dr - x1_dot` (m/s).
     pub v_rel1: f64,
-    /// Belt velocity relative to block 2, `v_rel2 = v_dr - x2_dot` [m/s].
+    /// Belt velocity relative to block 2, `v_rel2 = v_dr - x2_dot` (m/s).
     pub v_rel2: f64,
-    /// Friction force of the belt on block 1, Eq. (3) [N].
+    /// Friction force of the belt on block 1, Eq. (3) (N).
     pub Ffr1: f64,
-    /// Friction force of the belt on block 2, Eq. (3) [N].
+    /// Friction force of the belt on block 2, Eq. (3) (N).
     pub Ffr2: f64,
 }
 
@@ -119,13 +119,13 @@ struct Pendulum {
 }
 
 /// Pendulum spring tension `T = kp dx + cp dx_dot`: the magnitude of `Q_i` in the paper.
-#[inline(always)]
+#[inline]
 fn tension(kp: f64, cp: f64, dx: f64, dx_dot: f64) -> f64 {
     kp * dx + cp * dx_dot
 }
 
 /// Spring force, bob position and repelling force of one pendulum hanging from a block at `x`.
-#[inline(always)]
+#[inline]
 #[allow(clippy::too_many_arguments)]
 fn pendulum(
     x: f64,
@@ -176,7 +176,7 @@ fn pendulum(
 /// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`.
 ///
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
-#[inline(always)]
+#[inline]
 fn friction(n: f64, v_rel: f64, mu_st: f64, delta: f64, eps: f64) -> f64 {
     if n > 0.0 {
         n * (v_rel / eps).tanh() * mu_st / (1.0 + delta * v_rel.abs())
@@ -186,7 +186,7 @@ fn friction(n: f64, v_rel: f64, mu_st: f64, delta: f64, eps: f64) -> f64 {
 }
 
 /// Vertical force of element `k_iy, c_iy`, `P_iy = k_iy l_ix theta_i + c_iy l_ix theta_i_dot`.
-#[inline(always)]
+#[inline]
 fn p_y(kiy: f64, ciy: f64, lix: f64, theta: f64, theta_dot: f64) -> f64 {
     kiy * lix * theta + ciy * lix * theta_dot
 }
@@ -207,10 +207,8 @@ impl Forces {
             y[X2], y[PHI2], y[DX2], y[DX2_DOT], p.l20, p.kp2, p.cp2, p.L2, p.kappa2,
         );
         let coupling = p.k * (y[X2] - y[X1]) + p.c * (y[X2_DOT] - y[X1_DOT]);
-        let p1x =
-            p.k1x * (p.l1y * y[THETA1] + y[X1]) + p.c1x * (p.l1y * y[THETA1_DOT] + y[X1_DOT]);
-        let p2x =
-            p.k2x * (p.l2y * y[THETA2] - y[X2]) + p.c2x * (p.l2y * y[THETA2_DOT] - y[X2_DOT]);
+        let p1x = p.k1x * (p.l1y * y[THETA1] + y[X1]) + p.c1x * (p.l1y * y[THETA1_DOT] + y[X1_DOT]);
+        let p2x = p.k2x * (p.l2y * y[THETA2] - y[X2]) + p.c2x * (p.l2y * y[THETA2_DOT] - y[X2_DOT]);
         let p1y = p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]);
         let p2y = p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]);
         // The vertical equation of Eq. (1) with the belt holding y_i = 0 gives the normal force.

@@ -14,55 +14,55 @@ use super::state::{DX1, DX2, N_STATES, X1_DOT, X2_DOT};
 /// A scalar observable of the model, addressed by its name in [`OBSERVABLE_NAMES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Observable {
-    /// Normal force on block 1, `N1` [N].
+    /// Normal force on block 1, `N1` (N).
     N1,
-    /// Normal force on block 2, `N2` [N].
+    /// Normal force on block 2, `N2` (N).
     N2,
-    /// Friction force on block 1, `Ffr1` (Eq. (3)) [N].
+    /// Friction force on block 1, `Ffr1` (Eq. (3)) (N).
     Ffr1,
-    /// Friction force on block 2, `Ffr2` (Eq. (3)) [N].
+    /// Friction force on block 2, `Ffr2` (Eq. (3)) (N).
     Ffr2,
-    /// Belt velocity relative to block 1, `v_dr - x1_dot` [m/s].
+    /// Belt velocity relative to block 1, `v_dr - x1_dot` (m/s).
     VRel1,
-    /// Belt velocity relative to block 2, `v_dr - x2_dot` [m/s].
+    /// Belt velocity relative to block 2, `v_dr - x2_dot` (m/s).
     VRel2,
-    /// Horizontal position of bob 1, `xp1` [m].
+    /// Horizontal position of bob 1, `xp1` (m).
     Xp1,
-    /// Vertical position of bob 1, `yp1` [m].
+    /// Vertical position of bob 1, `yp1` (m).
     Yp1,
-    /// Horizontal position of bob 2, `xp2` [m].
+    /// Horizontal position of bob 2, `xp2` (m).
     Xp2,
-    /// Vertical position of bob 2, `yp2` [m].
+    /// Vertical position of bob 2, `yp2` (m).
     Yp2,
-    /// Distance of bob 1 from its repelling body, `r1` [m].
+    /// Distance of bob 1 from its repelling body, `r1` (m).
     R1,
-    /// Distance of bob 2 from its repelling body, `r2` [m].
+    /// Distance of bob 2 from its repelling body, `r2` (m).
     R2,
-    /// Horizontal repelling force on bob 1, `F1x` (Eq. (5)) [N].
+    /// Horizontal repelling force on bob 1, `F1x` (Eq. (5)) (N).
     F1x,
-    /// Vertical repelling force on bob 1, `F1y` (Eq. (5)) [N].
+    /// Vertical repelling force on bob 1, `F1y` (Eq. (5)) (N).
     F1y,
-    /// Horizontal repelling force on bob 2, `F2x` (Eq. (5)) [N].
+    /// Horizontal repelling force on bob 2, `F2x` (Eq. (5)) (N).
     F2x,
-    /// Vertical repelling force on bob 2, `F2y` (Eq. (5)) [N].
+    /// Vertical repelling force on bob 2, `F2y` (Eq. (5)) (N).
     F2y,
-    /// Length of the spring of pendulum 1, `l10 + dx1` [m].
+    /// Length of the spring of pendulum 1, `l10 + dx1` (m).
     Spring1,
-    /// Length of the spring of pendulum 2, `l20 + dx2` [m].
+    /// Length of the spring of pendulum 2, `l20 + dx2` (m).
     Spring2,
-    /// Kinetic energy [J].
+    /// Kinetic energy (J).
     EKin,
-    /// Potential energy [J].
+    /// Potential energy (J).
     EPot,
-    /// Mechanical energy, kinetic + potential [J].
+    /// Mechanical energy, kinetic + potential (J).
     EMech,
-    /// Energy of pendulum 1 alone [J].
+    /// Energy of pendulum 1 alone (J).
     EPend1,
-    /// Energy of pendulum 2 alone [J].
+    /// Energy of pendulum 2 alone (J).
     EPend2,
-    /// Power dissipated by the dampers [W].
+    /// Power dissipated by the dampers (W).
     PDamp,
-    /// Power of the belt friction [W].
+    /// Power of the belt friction (W).
     PFric,
 }
 

@@ -26,8 +26,12 @@ pub enum ParamKind {
 }
 
 impl ParamKind {
-    /// Checks `value` against this rule; on failure returns the message part of a
-    /// [`ParamError`] such as `"must be positive, got -1"`.
+    /// Checks `value` against this rule.
+    ///
+    /// # Errors
+    ///
+    /// The message part of a [`ParamError`], such as `"must be positive, got -1"`, when `value`
+    /// is not finite or breaks the rule.
     pub fn check(self, value: f64) -> Result<(), String> {
         if !value.is_finite() {
             return Err(format!("must be finite, got {value}"));
@@ -73,7 +77,7 @@ pub struct ParamDoc {
 pub struct ParamError {
     /// The parameter key the error is about (as given by the caller for unknown names).
     pub field: String,
-    /// What is wrong, phrased to follow "parameter '<field>'", e.g. `"must be positive, got -1"`.
+    /// What is wrong, phrased to follow "parameter 'FIELD'", e.g. `"must be positive, got -1"`.
     pub message: String,
 }
 
@@ -101,7 +105,7 @@ macro_rules! define_params {
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct Params {
             $(
-                #[doc = concat!("`", $symbol, "` [", $unit, "]: ", $doc)]
+                #[doc = concat!("`", $symbol, "` (", $unit, "): ", $doc)]
                 pub $name: f64,
             )*
         }
@@ -212,8 +216,10 @@ pub fn param_doc(name: &str) -> Option<&'static ParamDoc> {
 impl Params {
     /// Sets the parameter called `name` to `value`.
     ///
-    /// Fails, leaving `self` unchanged, when the name is unknown or the value breaks the
-    /// parameter's [`ParamKind`] rule; the error names the field.
+    /// # Errors
+    ///
+    /// A [`ParamError`] naming the field, leaving `self` unchanged, when the name is unknown or
+    /// the value is not finite or breaks the parameter's [`ParamKind`] rule.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
         let doc = param_doc(name).ok_or_else(|| {
             ParamError::new(
@@ -233,8 +239,11 @@ impl Params {
         Ok(())
     }
 
-    /// Checks every parameter for finiteness and its [`ParamKind`] rule; the first offending
-    /// field (in [`PARAM_NAMES`] order) is reported.
+    /// Checks every parameter for finiteness and its [`ParamKind`] rule.
+    ///
+    /// # Errors
+    ///
+    /// A [`ParamError`] for the first offending field in [`PARAM_NAMES`] order.
     pub fn validate(&self) -> Result<(), ParamError> {
         for (doc, value) in PARAM_DOCS.iter().zip(self.values()) {
             doc.kind

@@ -100,7 +100,7 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 
 /// Radial and angular accelerations `(dx'', phi'')` of a spring pendulum whose pivot (the block)
 /// accelerates horizontally with `x_dd`, from the bob equations of Eq. (1).
-#[inline(always)]
+#[inline]
 #[allow(clippy::too_many_arguments)]
 fn bob(
     x_dd: f64,

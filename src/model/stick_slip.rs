@@ -2,7 +2,7 @@
 //!
 //! It plugs the right-hand side of Eq. (1) into [`crate::ode::System`] and tells the integrator
 //! about the model's non-smooth places and singularities: the normal forces `N_1`, `N_2` are
-//! switching functions because the unit step 1(N_i) of Eq. (2) turns friction on and off at their
+//! switching functions because the unit step `1(N_i)` of Eq. (2) turns friction on and off at their
 //! zeros, and a state with a zero-length pendulum spring (`l_i0 + dx_i -> 0`, where Eq. (1)
 //! divides by the pendulum length) or a bob on its repelling body (`r_i -> 0`, where Eq. (5)
 //! diverges) ends the run with a message instead of NaNs.
@@ -26,6 +26,10 @@ pub struct StickSlip {
 
 impl StickSlip {
     /// The system with validated parameters.
+    ///
+    /// # Errors
+    ///
+    /// The [`ParamError`] of [`Params::validate`], naming the first invalid field.
     pub fn new(params: Params) -> Result<Self, ParamError> {
         params.validate()?;
         Ok(Self { params })

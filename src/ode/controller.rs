@@ -60,7 +60,9 @@ impl PiController {
     pub fn decide(&mut self, err: f64, h: f64) -> Decision {
         if !err.is_finite() {
             self.rejected = true;
-            return Decision::Reject { h_next: h / self.facc1 };
+            return Decision::Reject {
+                h_next: h / self.facc1,
+            };
         }
         let fac11 = err.powf(self.expo1);
         if err <= 1.0 {
@@ -76,7 +78,9 @@ impl PiController {
             Decision::Accept { h_next }
         } else {
             self.rejected = true;
-            Decision::Reject { h_next: h / self.facc1.min(fac11 / self.safety) }
+            Decision::Reject {
+                h_next: h / self.facc1.min(fac11 / self.safety),
+            }
         }
     }
 

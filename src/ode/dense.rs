@@ -27,7 +27,11 @@ pub struct DenseSegment {
 impl DenseSegment {
     /// An empty segment for dimension `n`.
     pub fn new(n: usize) -> Self {
-        Self { t0: 0.0, h: 0.0, r: vec![0.0; N_COEFFS * n] }
+        Self {
+            t0: 0.0,
+            h: 0.0,
+            r: vec![0.0; N_COEFFS * n],
+        }
     }
 
     /// Dimension of the interpolated state.
@@ -91,7 +95,10 @@ pub struct DenseOutput {
 impl DenseOutput {
     /// An empty interpolant for dimension `n`.
     pub fn new(n: usize) -> Self {
-        Self { n, ..Default::default() }
+        Self {
+            n,
+            ..Default::default()
+        }
     }
 
     /// Appends a segment valid from its start to `t_end`.
@@ -126,7 +133,11 @@ impl DenseOutput {
     pub fn eval(&self, t: f64, out: &mut [f64]) -> Option<()> {
         let (a, b) = self.span()?;
         let forward = self.h[0] > 0.0;
-        let inside = if forward { a <= t && t <= b } else { b <= t && t <= a };
+        let inside = if forward {
+            a <= t && t <= b
+        } else {
+            b <= t && t <= a
+        };
         if !inside {
             return None;
         }
@@ -139,7 +150,11 @@ impl DenseOutput {
         .min(self.len() - 1);
         let n = self.n;
         let s = (t - self.t_start[idx]) / self.h[idx];
-        contd5(&self.r[idx * N_COEFFS * n..(idx + 1) * N_COEFFS * n], s, out);
+        contd5(
+            &self.r[idx * N_COEFFS * n..(idx + 1) * N_COEFFS * n],
+            s,
+            out,
+        );
         Some(())
     }
 
@@ -149,12 +164,24 @@ impl DenseOutput {
     }
 
     /// Rebuilds an interpolant from [`DenseOutput::parts`]; `None` if the lengths disagree.
-    pub fn from_parts(n: usize, t_start: Vec<f64>, t_end: Vec<f64>, h: Vec<f64>, r: Vec<f64>) -> Option<Self> {
+    pub fn from_parts(
+        n: usize,
+        t_start: Vec<f64>,
+        t_end: Vec<f64>,
+        h: Vec<f64>,
+        r: Vec<f64>,
+    ) -> Option<Self> {
         let m = h.len();
         if t_start.len() != m || t_end.len() != m || r.len() != m * N_COEFFS * n || n == 0 {
             return None;
         }
-        Some(Self { n, t_start, t_end, h, r })
+        Some(Self {
+            n,
+            t_start,
+            t_end,
+            h,
+            r,
+        })
     }
 }
 

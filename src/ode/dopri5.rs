@@ -61,15 +61,24 @@ fn check_input<S: System + ?Sized>(
     let n = sys.dim();
     opts.validate(n)?;
     if y0.len() != n {
-        return Err(InputError::Dimension { expected: n, got: y0.len() });
+        return Err(InputError::Dimension {
+            expected: n,
+            got: y0.len(),
+        });
     }
     for (what, v) in [("t_span[0]", t0), ("t_span[1]", t_end)] {
         if !v.is_finite() {
-            return Err(InputError::NotFinite { what: what.into(), value: v });
+            return Err(InputError::NotFinite {
+                what: what.into(),
+                value: v,
+            });
         }
     }
     if let Some((i, v)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(InputError::NotFinite { what: format!("y0[{i}]"), value: *v });
+        return Err(InputError::NotFinite {
+            what: format!("y0[{i}]"),
+            value: *v,
+        });
     }
     if t0 == t_end {
         return Err(InputError::EmptySpan(t0));
@@ -79,7 +88,9 @@ fn check_input<S: System + ?Sized>(
         let (lo, hi) = if dir > 0.0 { (t0, t_end) } else { (t_end, t0) };
         for (i, &ti) in times.iter().enumerate() {
             if !(ti >= lo && ti <= hi) {
-                return Err(InputError::BadTimes(format!("[{i}] = {ti} lies outside t_span [{t0}, {t_end}]")));
+                return Err(InputError::BadTimes(format!(
+                    "[{i}] = {ti} lies outside t_span [{t0}, {t_end}]"
+                )));
             }
             if i > 0 && (ti - times[i - 1]) * dir <= 0.0 {
                 return Err(InputError::BadTimes(format!(
@@ -176,23 +187,46 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             None => {
                 self.stats.n_rhs += 1;
                 let (s1, s2) = (&mut self.work.y_stage, &mut self.work.y_new);
-                initial_step(sys, self.t, &self.y, &self.work.k[0], self.dir, tab.order, self.h_max, &self.tol, s1, s2)
+                initial_step(
+                    sys,
+                    self.t,
+                    &self.y,
+                    &self.work.k[0],
+                    self.dir,
+                    tab.order,
+                    self.h_max,
+                    &self.tol,
+                    s1,
+                    s2,
+                )
             }
         };
         self.emit_initial();
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
         sys.switches(self.t, &self.y, &mut self.sw_prev);
 
-        let mut ctrl = PiController::new(opts.safety, opts.min_factor, opts.max_factor, opts.beta, tab.error_order);
+        let mut ctrl = PiController::new(
+            opts.safety,
+            opts.min_factor,
+            opts.max_factor,
+            opts.beta,
+            tab.error_order,
+        );
         let mut stiff = StiffnessDetector::new(opts.stiffness_interval);
         let mut last = false;
         let mut non_finite = false;
         loop {
             if self.stats.n_steps >= opts.max_steps {
-                return self.fail(FailureKind::MaxSteps { max_steps: opts.max_steps });
+                return self.fail(FailureKind::MaxSteps {
+                    max_steps: opts.max_steps,
+                });
             }
             if 0.1 * h.abs() <= self.t.abs() * opts.uround || h == 0.0 {
-                return self.fail(if non_finite { FailureKind::NonFinite } else { FailureKind::StepSizeUnderflow { h } });
+                return self.fail(if non_finite {
+                    FailureKind::NonFinite
+                } else {
+                    FailureKind::StepSizeUnderflow { h }
+                });
             }
             if (self.t + 1.01 * h - self.t_end) * self.dir > 0.0 {
                 h = self.t_end - self.t;
@@ -247,7 +281,11 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             if self.stats.n_accepted % INTERRUPT_EVERY == 0 && interrupt() {
                 return self.fail(FailureKind::Interrupted);
             }
-            h = if h_next.abs() > self.h_max { self.h_max * self.dir } else { h_next };
+            h = if h_next.abs() > self.h_max {
+                self.h_max * self.dir
+            } else {
+                h_next
+            };
         }
     }
 
@@ -261,7 +299,15 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         let mut theta_end = 1.0;
         if !self.sw_prev.is_empty() {
             let sw = Switches(self.sys);
-            let found = self.sw_scan.scan(&sw, &self.seg, &self.sw_prev, 1.0, Some(&self.work.y_new), n_scan, theta_tol);
+            let found = self.sw_scan.scan(
+                &sw,
+                &self.seg,
+                &self.sw_prev,
+                1.0,
+                Some(&self.work.y_new),
+                n_scan,
+                theta_tol,
+            );
             if let Some(c) = found.first() {
                 theta_end = c.bracket.hi;
             }
@@ -269,8 +315,20 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         let restart = theta_end < 1.0;
         let mut terminal = None;
         if !self.events.is_empty() {
-            let y_max = if restart { None } else { Some(&self.work.y_new[..]) };
-            let found = self.ev_scan.scan(self.events, &self.seg, &self.g_prev, theta_end, y_max, n_scan, theta_tol);
+            let y_max = if restart {
+                None
+            } else {
+                Some(&self.work.y_new[..])
+            };
+            let found = self.ev_scan.scan(
+                self.events,
+                &self.seg,
+                &self.g_prev,
+                theta_end,
+                y_max,
+                n_scan,
+                theta_tol,
+            );
             // Every crossing up to (and simultaneous with) the first terminal one is recorded.
             let stop = found
                 .iter()
@@ -355,7 +413,9 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
                 }
             }
             Output::Times(times) => {
-                while self.next_time < times.len() && (times[self.next_time] - t_stop) * self.dir <= 0.0 {
+                while self.next_time < times.len()
+                    && (times[self.next_time] - t_stop) * self.dir <= 0.0
+                {
                     let ti = times[self.next_time];
                     self.t_out.push(ti);
                     if exact_end && ti == t_stop {

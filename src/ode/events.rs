@@ -69,8 +69,16 @@ pub struct Event<'a> {
 
 impl<'a> Event<'a> {
     /// An event on `g` crossing zero in `direction`.
-    pub fn new(g: impl Fn(f64, &[f64]) -> f64 + Send + Sync + 'a, direction: Direction, terminal: bool) -> Self {
-        Self { g: Box::new(g), direction, terminal }
+    pub fn new(
+        g: impl Fn(f64, &[f64]) -> f64 + Send + Sync + 'a,
+        direction: Direction,
+        terminal: bool,
+    ) -> Self {
+        Self {
+            g: Box::new(g),
+            direction,
+            terminal,
+        }
     }
 }
 
@@ -191,7 +199,11 @@ impl Scanner {
         self.g_a.copy_from_slice(g_start);
         let mut theta_a = 0.0;
         for j in 1..=n_scan {
-            let theta_b = if j == n_scan { theta_max } else { theta_max * j as f64 / n_scan as f64 };
+            let theta_b = if j == n_scan {
+                theta_max
+            } else {
+                theta_max * j as f64 / n_scan as f64
+            };
             match (j == n_scan, y_max) {
                 (true, Some(y)) => self.y.copy_from_slice(y),
                 _ => seg.eval_theta(theta_b, &mut self.y),
@@ -209,14 +221,22 @@ impl Scanner {
                 };
                 let bracket = illinois(g, theta_a, theta_b, a, b, theta_tol);
                 let sign = if b > a { 1 } else { -1 };
-                self.crossings.push(Crossing { index: i, bracket, sign });
+                self.crossings.push(Crossing {
+                    index: i,
+                    bracket,
+                    sign,
+                });
             }
             std::mem::swap(&mut self.g_a, &mut self.g_b);
             theta_a = theta_b;
         }
         // Crossings of different functions come out grouped by sub-interval; order them in time.
-        self.crossings
-            .sort_unstable_by(|p, q| p.bracket.hi.total_cmp(&q.bracket.hi).then(p.index.cmp(&q.index)));
+        self.crossings.sort_unstable_by(|p, q| {
+            p.bracket
+                .hi
+                .total_cmp(&q.bracket.hi)
+                .then(p.index.cmp(&q.index))
+        });
         &self.crossings
     }
 }

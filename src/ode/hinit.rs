@@ -33,7 +33,11 @@ pub fn initial_step<S: System + ?Sized>(
         dnf += (f0[i] / sk).powi(2);
         dny += (y[i] / sk).powi(2);
     }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
     h = h.min(h_max).copysign(direction);
     // Explicit Euler step to estimate the second derivative.
     for i in 0..n {

@@ -67,7 +67,10 @@ impl Options {
         let bad = |field: &'static str, message: String| Err(OptionsError { field, message });
         for (field, tol) in [("rtol", &self.rtol), ("atol", &self.atol)] {
             if tol.len() != 1 && tol.len() != n {
-                return bad(field, format!("must have length 1 or {n}, got {}", tol.len()));
+                return bad(
+                    field,
+                    format!("must have length 1 or {n}, got {}", tol.len()),
+                );
             }
             if let Some(v) = tol.iter().find(|v| !v.is_finite() || **v < 0.0) {
                 return bad(field, format!("must be finite and non-negative, got {v}"));
@@ -82,26 +85,44 @@ impl Options {
             return bad("rtol", "rtol and atol must not both be zero".into());
         }
         if !(self.uround > 1e-35 && self.uround < 1.0) {
-            return bad("uround", format!("must lie in (1e-35, 1), got {}", self.uround));
+            return bad(
+                "uround",
+                format!("must lie in (1e-35, 1), got {}", self.uround),
+            );
         }
         if !(self.safety > 1e-4 && self.safety < 1.0) {
-            return bad("safety", format!("must lie in (1e-4, 1), got {}", self.safety));
+            return bad(
+                "safety",
+                format!("must lie in (1e-4, 1), got {}", self.safety),
+            );
         }
         if !(self.min_factor > 0.0 && self.min_factor <= 1.0) {
-            return bad("min_factor", format!("must lie in (0, 1], got {}", self.min_factor));
+            return bad(
+                "min_factor",
+                format!("must lie in (0, 1], got {}", self.min_factor),
+            );
         }
         if !(self.max_factor >= 1.0 && self.max_factor.is_finite()) {
-            return bad("max_factor", format!("must be finite and >= 1, got {}", self.max_factor));
+            return bad(
+                "max_factor",
+                format!("must be finite and >= 1, got {}", self.max_factor),
+            );
         }
         if !(0.0..=0.2).contains(&self.beta) {
             return bad("beta", format!("must lie in [0, 0.2], got {}", self.beta));
         }
-        if !(self.max_step > 0.0) {
-            return bad("max_step", format!("must be positive, got {}", self.max_step));
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
+            return bad(
+                "max_step",
+                format!("must be positive, got {}", self.max_step),
+            );
         }
         if let Some(h) = self.first_step {
             if !(h.is_finite() && h > 0.0) {
-                return bad("first_step", format!("must be finite and positive, got {h}"));
+                return bad(
+                    "first_step",
+                    format!("must be finite and positive, got {h}"),
+                );
             }
         }
         if self.max_steps == 0 {

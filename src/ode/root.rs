@@ -35,9 +35,21 @@ impl Bracket {
 
 /// Shrinks `[lo, hi]` (with `lo < hi`, `f_lo != 0` and `f_hi` of the other sign or zero) until
 /// its width is at most `xtol`, keeping the sign change inside.
-pub fn illinois(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, f_lo: f64, f_hi: f64, xtol: f64) -> Bracket {
+pub fn illinois(
+    mut f: impl FnMut(f64) -> f64,
+    lo: f64,
+    hi: f64,
+    f_lo: f64,
+    f_hi: f64,
+    xtol: f64,
+) -> Bracket {
     if f_hi == 0.0 {
-        return Bracket { lo: hi, hi, f_lo: 0.0, f_hi: 0.0 };
+        return Bracket {
+            lo: hi,
+            hi,
+            f_lo: 0.0,
+            f_hi: 0.0,
+        };
     }
     let mut b = Bracket { lo, hi, f_lo, f_hi };
     // Secant weights: the true values, halved on an end retained twice in a row (Illinois).
@@ -55,7 +67,12 @@ pub fn illinois(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, f_lo: f64, f_hi
         }
         let fx = f(x);
         if fx == 0.0 {
-            return Bracket { lo: x, hi: x, f_lo: 0.0, f_hi: 0.0 };
+            return Bracket {
+                lo: x,
+                hi: x,
+                f_lo: 0.0,
+                f_hi: 0.0,
+            };
         }
         if (fx > 0.0) == (b.f_lo > 0.0) {
             b.lo = x;

@@ -28,7 +28,12 @@ impl fmt::Display for Stats {
         write!(
             f,
             "rhs={} steps={} accepted={} rejected={} switches={} stiff={}",
-            self.n_rhs, self.n_steps, self.n_accepted, self.n_rejected, self.n_switches, self.n_stiff
+            self.n_rhs,
+            self.n_steps,
+            self.n_accepted,
+            self.n_rejected,
+            self.n_switches,
+            self.n_stiff
         )?;
         if let Some(t) = self.stiff_at {
             write!(f, " (first at t={t})")?;

@@ -34,7 +34,14 @@ impl StepWork {
 ///
 /// On entry `work.k[0] = f(t, y)`; on exit `work.y_new` is the order-5 solution and
 /// `work.k[6] = f(t + h, y_new)`, which the next step reuses as its `k[0]`. Six evaluations.
-pub fn rk_step<S: System + ?Sized>(sys: &S, tab: &Tableau, t: f64, y: &[f64], h: f64, work: &mut StepWork) {
+pub fn rk_step<S: System + ?Sized>(
+    sys: &S,
+    tab: &Tableau,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    work: &mut StepWork,
+) {
     let StepWork { k, y_stage, y_new } = work;
     for s in 1..N_STAGES - 1 {
         stage_state(&tab.a[s], y, h, k, s, y_stage);
@@ -78,7 +85,10 @@ impl Tolerances {
                 v.to_vec()
             }
         };
-        Self { rtol: expand(rtol), atol: expand(atol) }
+        Self {
+            rtol: expand(rtol),
+            atol: expand(atol),
+        }
     }
 }
 

@@ -25,7 +25,11 @@ pub struct StiffnessDetector {
 impl StiffnessDetector {
     /// Tests every `interval` accepted steps (and at every step while suspicious); `0` disables.
     pub fn new(interval: u64) -> Self {
-        Self { interval, positive: 0, negative: 0 }
+        Self {
+            interval,
+            positive: 0,
+            negative: 0,
+        }
     }
 
     /// Whether the test should run after the `n_accepted`-th accepted step.
@@ -36,14 +40,25 @@ impl StiffnessDetector {
     /// Runs the test; returns `true` when the problem has just been found stiff.
     ///
     /// `f_new = f(t+h, y_new)`, `f_stage = f(t+h, y_stage)`.
-    pub fn test(&mut self, h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: &[f64]) -> bool {
+    pub fn test(
+        &mut self,
+        h: f64,
+        y_new: &[f64],
+        y_stage: &[f64],
+        f_new: &[f64],
+        f_stage: &[f64],
+    ) -> bool {
         let mut num = 0.0;
         let mut den = 0.0;
         for i in 0..y_new.len() {
             num += (f_new[i] - f_stage[i]).powi(2);
             den += (y_new[i] - y_stage[i]).powi(2);
         }
-        let h_lambda = if den > 0.0 { h.abs() * (num / den).sqrt() } else { 0.0 };
+        let h_lambda = if den > 0.0 {
+            h.abs() * (num / den).sqrt()
+        } else {
+            0.0
+        };
         if h_lambda > STABILITY_LIMIT {
             self.negative = 0;
             self.positive += 1;

@@ -129,7 +129,10 @@ impl Tableau {
         check("sum d != 0".into(), self.d.iter().sum::<f64>())?;
         check("last node != 1".into(), self.c[N_STAGES - 1] - 1.0)?;
         for j in 0..N_STAGES {
-            check(format!("FSAL: a[last][{j}] != b[{j}]"), self.a[N_STAGES - 1][j] - self.b[j])?;
+            check(
+                format!("FSAL: a[last][{j}] != b[{j}]"),
+                self.a[N_STAGES - 1][j] - self.b[j],
+            )?;
         }
         Ok(())
     }

@@ -1,0 +1,57 @@
+"""Events: a state component or observable crossing a level, located by the Rust core."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from . import _core
+from .errors import EventError
+
+__all__ = ["QUANTITY_NAMES", "Event"]
+
+#: Every name an event (or ``Solution.observable``) accepts: the 16 states, then the observables.
+QUANTITY_NAMES: tuple[str, ...] = (*_core.STATE_NAMES, *_core.OBSERVABLE_NAMES)
+
+
+@dataclass(frozen=True)
+class Event:
+    """``quantity(t) - level`` crossing zero.
+
+    Parameters
+    ----------
+    quantity : str
+        A state name (``"phi1"``) or an observable (``"N1"``, ``"v_rel1"``, ``"r1"``, ...).
+    level : float
+        The level whose crossing is the event.
+    direction : {-1, 0, 1}
+        ``1`` only upward crossings, ``-1`` only downward, ``0`` both (scipy's convention).
+    terminal : bool
+        Whether the first occurrence ends the integration.
+    """
+
+    quantity: str
+    level: float = 0.0
+    direction: int = 0
+    terminal: bool = False
+
+    def __post_init__(self) -> None:
+        if self.quantity not in QUANTITY_NAMES:
+            import difflib
+
+            close = difflib.get_close_matches(str(self.quantity), QUANTITY_NAMES, n=3)
+            hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+            raise EventError(f"event quantity '{self.quantity}' is unknown{hint}", "quantity")
+        if isinstance(self.level, bool) or not isinstance(self.level, (int, float)):
+            raise EventError(f"event level must be a real number, got {self.level!r}", "level")
+        if not math.isfinite(self.level):
+            raise EventError(f"event level must be finite, got {self.level}", "level")
+        if self.direction not in (-1, 0, 1) or isinstance(self.direction, bool):
+            raise EventError(
+                f"event direction must be -1, 0 or 1, got {self.direction!r}", "direction"
+            )
+        if not isinstance(self.terminal, bool):
+            raise EventError(f"event terminal must be a bool, got {self.terminal!r}", "terminal")
+
+    def _spec(self) -> tuple[str, float, int, bool]:
+        return (self.quantity, float(self.level), int(self.direction), self.terminal)

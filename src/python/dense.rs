@@ -1,0 +1,95 @@
+//! `DenseSolution`: the continuous solution of a run as a Python callable (`sol.sol(t)`).
+
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::ode::DenseOutput;
+
+/// Piecewise quartic interpolant of a run (DOPRI5's continuous extension).
+#[pyclass(module = "stickslip._core", name = "DenseSolution", frozen)]
+pub struct DenseSolution {
+    pub(crate) inner: DenseOutput,
+}
+
+#[pymethods]
+impl DenseSolution {
+    /// Rebuilds from `parts()` (used by pickling).
+    #[staticmethod]
+    fn from_parts(
+        n: usize,
+        t_start: Vec<f64>,
+        t_end: Vec<f64>,
+        h: Vec<f64>,
+        r: Vec<f64>,
+    ) -> PyResult<Self> {
+        DenseOutput::from_parts(n, t_start, t_end, h, r)
+            .map(|inner| Self { inner })
+            .ok_or_else(|| PyValueError::new_err("inconsistent dense-output parts"))
+    }
+
+    /// `(n, t_start, t_end, h, r)`.
+    fn parts(&self) -> (usize, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (a, b, h, r) = self.inner.parts();
+        (
+            self.inner.dim(),
+            a.to_vec(),
+            b.to_vec(),
+            h.to_vec(),
+            r.to_vec(),
+        )
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let ctor = slf.getattr("from_parts")?;
+        let args = slf.call_method0("parts")?;
+        Ok((ctor, args))
+    }
+
+    /// The covered interval `(t_first, t_last)`.
+    #[getter]
+    fn span(&self) -> Option<(f64, f64)> {
+        self.inner.span()
+    }
+
+    /// Number of segments (accepted steps).
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// States at the times `t` (1-D array): shape `(n, len(t))`.
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let times = t.as_slice()?;
+        let n = self.inner.dim();
+        let m = times.len();
+        // Column-major (n x m) filled by columns, so that each evaluation writes contiguously.
+        let mut out = vec![0.0; n * m];
+        let mut col = vec![0.0; n];
+        for (j, &tj) in times.iter().enumerate() {
+            self.inner.eval(tj, &mut col).ok_or_else(|| {
+                let (a, b) = self.inner.span().unwrap_or((f64::NAN, f64::NAN));
+                PyValueError::new_err(format!(
+                    "t = {tj} is outside the solution's span [{a}, {b}]"
+                ))
+            })?;
+            for i in 0..n {
+                out[i * m + j] = col[i];
+            }
+        }
+        out.into_pyarray(py).reshape([n, m])
+    }
+
+    /// State at one time `t`: shape `(n,)`.
+    fn eval_one<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut out = vec![0.0; self.inner.dim()];
+        self.inner.eval(t, &mut out).ok_or_else(|| {
+            let (a, b) = self.inner.span().unwrap_or((f64::NAN, f64::NAN));
+            PyValueError::new_err(format!("t = {t} is outside the solution's span [{a}, {b}]"))
+        })?;
+        Ok(out.into_pyarray(py))
+    }
+}

@@ -1,0 +1,67 @@
+//! The one conversion from core errors to Python exceptions. The exception classes are defined in
+//! Python (`stickslip/errors.py`) so that they can be documented, subclassed and caught without
+//! importing the extension; here they are only imported.
+
+use pyo3::exceptions::PyValueError;
+use pyo3::import_exception;
+use pyo3::PyErr;
+
+use crate::model::ParamError;
+use crate::ode::InputError;
+use crate::simulate::SimulateError;
+
+import_exception!(stickslip.errors, ParameterError);
+import_exception!(stickslip.errors, InitialStateError);
+import_exception!(stickslip.errors, TimeSpanError);
+import_exception!(stickslip.errors, OptionError);
+import_exception!(stickslip.errors, EventError);
+
+/// Errors of the binding layer: the core's, plus arrays of the wrong shape.
+#[derive(Debug)]
+pub enum BindingError {
+    /// From the core.
+    Core(SimulateError),
+    /// An array argument of the wrong length or shape; names the argument.
+    Shape(String),
+}
+
+impl From<SimulateError> for BindingError {
+    fn from(e: SimulateError) -> Self {
+        Self::Core(e)
+    }
+}
+
+impl From<ParamError> for BindingError {
+    fn from(e: ParamError) -> Self {
+        Self::Core(SimulateError::Param(e))
+    }
+}
+
+impl From<BindingError> for PyErr {
+    fn from(e: BindingError) -> Self {
+        match e {
+            BindingError::Shape(msg) => PyValueError::new_err(msg),
+            BindingError::Core(e) => {
+                let msg = e.to_string();
+                match e {
+                    SimulateError::Param(p) => ParameterError::new_err((msg, p.field)),
+                    SimulateError::UnknownEvent { .. } | SimulateError::EventLevel { .. } => {
+                        EventError::new_err(msg)
+                    }
+                    SimulateError::Input(input) => match input {
+                        InputError::Options(o) => OptionError::new_err((msg, o.field)),
+                        InputError::Dimension { .. } | InputError::InitialState(_) => {
+                            InitialStateError::new_err(msg)
+                        }
+                        InputError::NotFinite { ref what, .. } if what.starts_with("y0") => {
+                            InitialStateError::new_err(msg)
+                        }
+                        InputError::NotFinite { .. }
+                        | InputError::EmptySpan(_)
+                        | InputError::BadTimes(_) => TimeSpanError::new_err(msg),
+                    },
+                }
+            }
+        }
+    }
+}

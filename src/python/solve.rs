@@ -1,0 +1,269 @@
+//! The binding's functions: each borrows its arrays, calls the core, and converts the result.
+//! No logic lives here beyond argument conversion (see `crate::simulate` for the run itself).
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::{Duration, Instant};
+
+use numpy::{
+    IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use super::dense::DenseSolution;
+use super::error::BindingError;
+use crate::model::{rhs, Params, N_PARAMS, N_STATES};
+use crate::ode::{FailureKind, Options, Output, Solution, Status};
+use crate::simulate::{simulate, EventSpec, Quantity};
+
+pyo3::import_exception!(stickslip.errors, InternalError);
+
+/// How often a running integration looks for Ctrl-C (Python's signal handlers).
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Runs `f`, turning a Rust panic into `stickslip.errors.InternalError` so that no panic
+/// (pyo3's `PanicException`, a `BaseException`) ever reaches Python code.
+fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
+        let detail = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        InternalError::new_err(format!(
+            "internal error in {what}: {detail} (please report this)"
+        ))
+    })
+}
+
+fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
+    let v = values
+        .as_slice()
+        .map_err(|_| BindingError::Shape("params must be contiguous".into()))?;
+    let arr: [f64; N_PARAMS] = v.try_into().map_err(|_| {
+        BindingError::Shape(format!(
+            "params must have {N_PARAMS} values, got {}",
+            v.len()
+        ))
+    })?;
+    let p = Params::from_values(arr);
+    p.validate()?;
+    Ok(p)
+}
+
+fn state_from(y: &PyReadonlyArray1<'_, f64>, what: &str) -> Result<[f64; N_STATES], BindingError> {
+    let v = y
+        .as_slice()
+        .map_err(|_| BindingError::Shape(format!("{what} must be contiguous")))?;
+    v.try_into().map_err(|_| {
+        BindingError::Shape(format!("{what} must have shape (16,), got ({},)", v.len()))
+    })
+}
+
+/// Checks a parameter vector (in `PARAM_NAMES` order); raises `ParameterError` naming the field.
+#[pyfunction(name = "validate_params")]
+pub fn validate_params_py(params: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+    params_from(&params)?;
+    Ok(())
+}
+
+/// The right-hand side `dy/dt` of Eq. (1) at state `y`.
+#[pyfunction(name = "rhs")]
+pub fn rhs_py<'py>(
+    py: Python<'py>,
+    params: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let p = params_from(&params)?;
+    let y = state_from(&y, "y")?;
+    let mut dydt = vec![0.0; N_STATES];
+    guarded("rhs", || rhs(&p, &y, &mut dydt))?;
+    Ok(dydt.into_pyarray(py))
+}
+
+/// A state or observable along a trajectory `ys` of shape `(m, 16)`: shape `(m,)`.
+#[pyfunction(name = "quantity")]
+pub fn quantity_py<'py>(
+    py: Python<'py>,
+    params: PyReadonlyArray1<'py, f64>,
+    name: &str,
+    ys: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let p = params_from(&params)?;
+    let q = Quantity::from_name(name)
+        .ok_or_else(|| PyValueError::new_err(format!("unknown quantity '{name}'")))?;
+    if ys.shape()[1] != N_STATES {
+        return Err(BindingError::Shape(format!(
+            "states must have shape (m, 16), got {:?}",
+            ys.shape()
+        ))
+        .into());
+    }
+    let flat = ys
+        .as_slice()
+        .map_err(|_| BindingError::Shape("states must be C-contiguous".into()))?;
+    let out: Vec<f64> = guarded("quantity", || {
+        flat.chunks_exact(N_STATES).map(|y| q.eval(&p, y)).collect()
+    })?;
+    Ok(out.into_pyarray(py))
+}
+
+/// Integrates the model; returns a dict of raw results (see `stickslip/_core.pyi`).
+#[pyfunction(name = "solve")]
+#[pyo3(signature = (
+    params, t_span, y0, *, rtol, atol, t_eval=None, dense_output=false,
+    max_step=f64::INFINITY, first_step=None, max_steps=100_000, events=Vec::new(),
+    stiffness_interval=1000, stop_on_stiffness=false, event_scan=4
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn solve_py<'py>(
+    py: Python<'py>,
+    params: PyReadonlyArray1<'py, f64>,
+    t_span: (f64, f64),
+    y0: PyReadonlyArray1<'py, f64>,
+    rtol: Vec<f64>,
+    atol: Vec<f64>,
+    t_eval: Option<PyReadonlyArray1<'py, f64>>,
+    dense_output: bool,
+    max_step: f64,
+    first_step: Option<f64>,
+    max_steps: u64,
+    events: Vec<(String, f64, i32, bool)>,
+    stiffness_interval: u64,
+    stop_on_stiffness: bool,
+    event_scan: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params_from(&params)?;
+    let y0 = state_from(&y0, "y0")?;
+    // Copy everything out of Python objects: nothing borrowed may cross the lock release below.
+    let output = match &t_eval {
+        Some(a) => Output::Times(a.as_slice()?.to_vec()),
+        None => Output::Steps,
+    };
+    let opts = Options {
+        rtol,
+        atol,
+        max_step,
+        first_step,
+        max_steps,
+        stiffness_interval,
+        stop_on_stiffness,
+        event_scan,
+        ..Options::default()
+    };
+    let specs: Vec<EventSpec> = events
+        .into_iter()
+        .map(|(name, level, direction, terminal)| EventSpec {
+            name,
+            level,
+            direction,
+            terminal,
+        })
+        .collect();
+    let (result, signal) = py.detach(|| {
+        let mut signal: Option<PyErr> = None;
+        let mut last_poll = Instant::now();
+        let mut interrupt = || {
+            if last_poll.elapsed() < SIGNAL_POLL {
+                return false;
+            }
+            last_poll = Instant::now();
+            match Python::attach(|py| py.check_signals()) {
+                Ok(()) => false,
+                Err(e) => {
+                    signal = Some(e);
+                    true
+                }
+            }
+        };
+        let r = guarded("solve", || {
+            simulate(
+                &p,
+                t_span,
+                &y0,
+                &opts,
+                &output,
+                &specs,
+                dense_output,
+                &mut interrupt,
+            )
+        });
+        (r, signal)
+    });
+    if let Some(err) = signal {
+        return Err(err);
+    }
+    let sol = result?.map_err(BindingError::from)?;
+    solution_dict(py, sol)
+}
+
+fn failure_name(kind: &FailureKind) -> &'static str {
+    match kind {
+        FailureKind::MaxSteps { .. } => "max_steps",
+        FailureKind::StepSizeUnderflow { .. } => "step_size",
+        FailureKind::Stiff => "stiff",
+        FailureKind::NonFinite => "non_finite",
+        FailureKind::Singular(_) => "singular",
+        FailureKind::Interrupted => "interrupted",
+    }
+}
+
+fn solution_dict(py: Python<'_>, sol: Solution) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let m = sol.t.len();
+    let n = sol.n;
+    d.set_item("t", sol.t.into_pyarray(py))?;
+    d.set_item("y", sol.y.into_pyarray(py).reshape([m, n])?)?;
+    let mut t_events = Vec::with_capacity(sol.events.len());
+    let mut y_events = Vec::with_capacity(sol.events.len());
+    for rec in sol.events {
+        let k = rec.t.len();
+        t_events.push(rec.t.into_pyarray(py));
+        y_events.push(rec.y.into_pyarray(py).reshape([k, n])?);
+    }
+    d.set_item("t_events", t_events)?;
+    d.set_item("y_events", y_events)?;
+    let s = &sol.stats;
+    let stats = PyDict::new(py);
+    stats.set_item("n_rhs", s.n_rhs)?;
+    stats.set_item("n_steps", s.n_steps)?;
+    stats.set_item("n_accepted", s.n_accepted)?;
+    stats.set_item("n_rejected", s.n_rejected)?;
+    stats.set_item("n_stiff", s.n_stiff)?;
+    stats.set_item("stiff_at", s.stiff_at)?;
+    stats.set_item("n_switches", s.n_switches)?;
+    d.set_item("stats", stats)?;
+    match sol.outcome {
+        Ok(Status::Finished) => {
+            d.set_item("status", 0)?;
+            d.set_item("terminal_event", py.None())?;
+            d.set_item("failure", py.None())?;
+            d.set_item(
+                "message",
+                "The solver successfully reached the end of the integration interval.",
+            )?;
+        }
+        Ok(Status::TerminalEvent(i)) => {
+            d.set_item("status", 1)?;
+            d.set_item("terminal_event", i)?;
+            d.set_item("failure", py.None())?;
+            d.set_item(
+                "message",
+                format!("A termination event (event {i}) occurred."),
+            )?;
+        }
+        Err(f) => {
+            d.set_item("status", -1)?;
+            d.set_item("terminal_event", py.None())?;
+            d.set_item("failure", (failure_name(&f.kind), f.t))?;
+            d.set_item("message", f.to_string())?;
+        }
+    }
+    match sol.dense {
+        Some(inner) => d.set_item("dense", Py::new(py, DenseSolution { inner })?)?,
+        None => d.set_item("dense", py.None())?,
+    }
+    Ok(d)
+}

@@ -1,0 +1,135 @@
+//! Running the paper's model: named events (a state or observable crossing a level) turned into
+//! integrator events, and one call that validates and integrates.
+//!
+//! This is the glue between [`crate::model`] and the model-agnostic [`crate::ode`]; the Python
+//! binding calls [`simulate`] and only converts its arguments and results.
+
+use thiserror::Error;
+
+use crate::model::{state_index, Observable, ParamError, Params, StickSlip};
+use crate::ode::{self, Direction, Event, InputError, Interrupt, Options, Output, Solution};
+
+/// A quantity of the model addressed by name: a state component or an observable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// Component of the state vector (index into `STATE_NAMES`).
+    State(usize),
+    /// A derived observable.
+    Observable(Observable),
+}
+
+impl Quantity {
+    /// The quantity called `name` (a state name such as `"phi1"`, or an observable such as
+    /// `"N1"`), or `None`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        state_index(name)
+            .map(Self::State)
+            .or_else(|| Observable::from_name(name).map(Self::Observable))
+    }
+
+    /// Its value at state `y`.
+    #[inline]
+    pub fn eval(&self, p: &Params, y: &[f64]) -> f64 {
+        match self {
+            Self::State(i) => y[*i],
+            Self::Observable(o) => o.eval(p, y),
+        }
+    }
+}
+
+/// An event given by name: `quantity - level` crossing zero in `direction`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventSpec {
+    /// State or observable name.
+    pub name: String,
+    /// Level whose crossing is the event.
+    pub level: f64,
+    /// `+1` rising, `-1` falling, `0` both.
+    pub direction: i32,
+    /// Whether the first occurrence ends the run.
+    pub terminal: bool,
+}
+
+/// Why a run could not start.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimulateError {
+    /// A parameter is invalid.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The integrator rejected its input.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// An event names neither a state nor an observable.
+    #[error("event {index}: unknown quantity '{name}' (not a state name nor an observable)")]
+    UnknownEvent {
+        /// Position of the event in the list.
+        index: usize,
+        /// The name given.
+        name: String,
+    },
+    /// An event level is not finite.
+    #[error("event {index} ('{name}'): level must be finite, got {level}")]
+    EventLevel {
+        /// Position of the event in the list.
+        index: usize,
+        /// Its quantity.
+        name: String,
+        /// The level given.
+        level: f64,
+    },
+}
+
+/// Builds integrator events for `specs` on the model with parameters `p`.
+pub fn make_events<'a>(
+    p: &'a Params,
+    specs: &[EventSpec],
+) -> Result<Vec<Event<'a>>, SimulateError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(index, s)| {
+            let q = Quantity::from_name(&s.name).ok_or_else(|| SimulateError::UnknownEvent {
+                index,
+                name: s.name.clone(),
+            })?;
+            if !s.level.is_finite() {
+                return Err(SimulateError::EventLevel {
+                    index,
+                    name: s.name.clone(),
+                    level: s.level,
+                });
+            }
+            let level = s.level;
+            let g = move |_t: f64, y: &[f64]| q.eval(p, y) - level;
+            Ok(Event::new(g, Direction::from_sign(s.direction), s.terminal))
+        })
+        .collect()
+}
+
+/// Integrates the model with parameters `params` over `t_span` from `y0`.
+///
+/// Invalid input is an `Err`; a numerical failure is an `Ok` solution whose `outcome` holds it.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    params: &Params,
+    t_span: (f64, f64),
+    y0: &[f64],
+    opts: &Options,
+    output: &Output,
+    events: &[EventSpec],
+    dense_output: bool,
+    interrupt: Interrupt<'_>,
+) -> Result<Solution, SimulateError> {
+    let sys = StickSlip::new(*params)?;
+    let events = make_events(&sys.params, events)?;
+    Ok(ode::solve(
+        &sys,
+        t_span,
+        y0,
+        opts,
+        output,
+        &events,
+        dense_output,
+        interrupt,
+    )?)
+}

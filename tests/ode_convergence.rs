@@ -1,0 +1,164 @@
+//! Convergence orders measured on problems with known solutions: fixed-step runs give global
+//! order 5 at the nodes, the dense output converges at least with order 4 inside the steps, and
+//! adaptive runs have errors roughly proportional to the tolerance.
+
+mod common;
+
+use common::{
+    dense_at, fixed_step_options, log_log_slope, max_abs_diff, run, run_steps, sci, tol_options,
+    Arenstorf, ExpSin, Oscillator, Riccati,
+};
+use stickslip::ode::{Output, Solution, Status, System};
+
+/// Step sizes `h, h/2, h/4, h/8`.
+fn halvings(h: f64) -> Vec<f64> {
+    (0..4).map(|k| h / f64::powi(2.0, k)).collect()
+}
+
+/// A fixed-step run with dense output; checks that the steps really were all `h`.
+fn fixed_run<S: System>(sys: &S, span: (f64, f64), y0: &[f64], h: f64) -> Solution {
+    let sol = run(sys, span, y0, &fixed_step_options(h), &Output::Steps, &[], true);
+    assert_eq!(sol.outcome, Ok(Status::Finished));
+    let n = ((span.1 - span.0) / h).round() as u64;
+    assert_eq!(sol.stats.n_steps, n, "h = {h}: not a fixed-step run");
+    assert_eq!(sol.stats.n_rejected, 0);
+    for w in sol.t.windows(2) {
+        assert!(((w[1] - w[0]) - h).abs() <= 1e-12 * span.1.abs().max(1.0), "step {w:?} != {h}");
+    }
+    sol
+}
+
+/// End-point error and largest error at step midpoints, for each step size.
+fn node_and_midpoint_errors<S: System>(
+    sys: &S,
+    span: (f64, f64),
+    y0: &[f64],
+    hs: &[f64],
+    exact: impl Fn(f64) -> Vec<f64>,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut end_err = Vec::new();
+    let mut mid_err = Vec::new();
+    for &h in hs {
+        let sol = fixed_run(sys, span, y0, h);
+        let t_last = *sol.t.last().unwrap();
+        end_err.push(max_abs_diff(sol.y_last().unwrap(), &exact(t_last)));
+        let mut worst: f64 = 0.0;
+        for w in sol.t.windows(2) {
+            for theta in [0.25, 0.5, 0.75] {
+                let t = w[0] + theta * (w[1] - w[0]);
+                worst = worst.max(max_abs_diff(&dense_at(&sol, t), &exact(t)));
+            }
+        }
+        mid_err.push(worst);
+    }
+    (end_err, mid_err)
+}
+
+fn check_orders(name: &str, hs: &[f64], end_err: &[f64], mid_err: &[f64]) {
+    let p_end = log_log_slope(hs, end_err);
+    let p_mid = log_log_slope(hs, mid_err);
+    eprintln!(
+        "{name}: h {hs:?}\n  end errors {} slope {p_end:.3}\n  mid errors {} slope {p_mid:.3}",
+        sci(end_err),
+        sci(mid_err)
+    );
+    assert!((4.7..=5.3).contains(&p_end), "{name}: node order {p_end}");
+    // Global error inside the steps is at least O(h^4).
+    assert!(p_mid >= 3.8, "{name}: dense-output order {p_mid}");
+    // The errors must be above rounding level for the slopes to mean anything.
+    assert!(end_err.iter().all(|&e| e > 1e-13), "{name}: errors at rounding level");
+}
+
+#[test]
+fn fixed_step_order_5_on_exp_sin() {
+    let hs = halvings(0.4);
+    let (e, m) = node_and_midpoint_errors(&ExpSin, (0.0, 8.0), &[1.0], &hs, |t| vec![ExpSin::exact(t)]);
+    check_orders("y' = y cos t", &hs, &e, &m);
+}
+
+#[test]
+fn fixed_step_order_5_on_riccati() {
+    let hs = halvings(0.25);
+    let (e, m) = node_and_midpoint_errors(&Riccati, (0.0, 5.0), &[1.0], &hs, |t| vec![Riccati::exact(t)]);
+    check_orders("y' = -2 t y^2", &hs, &e, &m);
+}
+
+#[test]
+fn fixed_step_order_5_on_the_oscillator() {
+    let hs = halvings(0.5);
+    let (e, m) =
+        node_and_midpoint_errors(&Oscillator, (0.0, 10.0), &[0.0, 1.0], &hs, |t| Oscillator::exact(t).to_vec());
+    check_orders("harmonic oscillator", &hs, &e, &m);
+}
+
+#[test]
+fn order_5_also_backwards_in_time() {
+    // From exp(sin 6) at t = 6 back to t = 0, where the solution is 1.
+    let hs = halvings(0.3);
+    let y0 = [ExpSin::exact(6.0)];
+    let err: Vec<f64> = hs
+        .iter()
+        .map(|&h| {
+            let sol = run_steps(&ExpSin, (6.0, 0.0), &y0, &fixed_step_options(h));
+            assert_eq!(sol.stats.n_steps, (6.0 / h).round() as u64);
+            assert_eq!(*sol.t.last().unwrap(), 0.0);
+            (sol.y_last().unwrap()[0] - 1.0).abs()
+        })
+        .collect();
+    let p = log_log_slope(&hs, &err);
+    eprintln!("backward y' = y cos t: errors {} slope {p:.3}", sci(&err));
+    assert!((4.7..=5.3).contains(&p), "backward order {p}");
+}
+
+/// Global error at the end of an adaptive run with `rtol = atol = tol`.
+fn adaptive_error<S: System>(sys: &S, span: (f64, f64), y0: &[f64], tol: f64, exact: &[f64]) -> f64 {
+    let sol = run_steps(sys, span, y0, &tol_options(tol));
+    assert_eq!(sol.outcome, Ok(Status::Finished), "tol {tol}");
+    assert_eq!(*sol.t.last().unwrap(), span.1);
+    max_abs_diff(sol.y_last().unwrap(), exact)
+}
+
+const TOLS: [f64; 7] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
+
+#[test]
+fn error_is_proportional_to_the_tolerance_on_the_arenstorf_orbit() {
+    // The orbit is periodic: after one period the exact solution is back at its initial value.
+    // At the loosest tolerances the orbit is qualitatively wrong, so the fit starts at 1e-6.
+    let tols = &TOLS[2..];
+    let err: Vec<f64> = tols
+        .iter()
+        .map(|&tol| adaptive_error(&Arenstorf, (0.0, Arenstorf::PERIOD), &Arenstorf::Y0, tol, &Arenstorf::Y0))
+        .collect();
+    let p = log_log_slope(tols, &err);
+    eprintln!("Arenstorf: tols {tols:?}\n  errors {} slope {p:.3}", sci(&err));
+    assert!((0.7..=1.2).contains(&p), "tolerance proportionality slope {p}");
+}
+
+#[test]
+fn error_is_proportional_to_and_within_100_tol_for_analytic_problems() {
+    type Case<'a> = (&'a str, &'a dyn Fn(f64) -> f64);
+    let cases: [Case; 2] = [
+        ("y' = y cos t", &|tol| adaptive_error(&ExpSin, (0.0, 10.0), &[1.0], tol, &[ExpSin::exact(10.0)])),
+        ("y' = -2 t y^2", &|tol| adaptive_error(&Riccati, (0.0, 10.0), &[1.0], tol, &[Riccati::exact(10.0)])),
+    ];
+    for (name, err_of) in cases {
+        let err: Vec<f64> = TOLS.iter().map(|&tol| err_of(tol)).collect();
+        let p = log_log_slope(&TOLS, &err);
+        eprintln!("{name}: errors {} slope {p:.3}", sci(&err));
+        assert!((0.7..=1.2).contains(&p), "{name}: slope {p}");
+        for (tol, e) in TOLS.iter().zip(&err) {
+            assert!(*e <= 100.0 * tol, "{name}: error {e:e} > 100 tol at tol {tol:e}");
+        }
+    }
+    // The oscillator over ten periods (two components, absolute scale 1).
+    let t_end = 20.0 * std::f64::consts::PI;
+    let exact = Oscillator::exact(t_end);
+    let err: Vec<f64> =
+        TOLS.iter().map(|&tol| adaptive_error(&Oscillator, (0.0, t_end), &[0.0, 1.0], tol, &exact)).collect();
+    let p = log_log_slope(&TOLS, &err);
+    eprintln!("oscillator: errors {} slope {p:.3}", sci(&err));
+    assert!((0.7..=1.2).contains(&p), "oscillator: slope {p}");
+    for (tol, e) in TOLS.iter().zip(&err) {
+        assert!(*e <= 100.0 * tol, "oscillator: error {e:e} > 100 tol at tol {tol:e}");
+    }
+}
