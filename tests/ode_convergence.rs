@@ -78,8 +78,9 @@ fn fixed_step_order_5_on_exp_sin() {
 
 #[test]
 fn fixed_step_order_5_on_riccati() {
-    let hs = halvings(0.25);
-    let (e, m) = node_and_midpoint_errors(&Riccati, (0.0, 5.0), &[1.0], &hs, |t| vec![Riccati::exact(t)]);
+    // Short span: over longer ones the end error is still pre-asymptotic at these step sizes.
+    let hs = halvings(0.2);
+    let (e, m) = node_and_midpoint_errors(&Riccati, (0.0, 1.0), &[1.0], &hs, |t| vec![Riccati::exact(t)]);
     check_orders("y' = -2 t y^2", &hs, &e, &m);
 }
 
@@ -89,6 +90,47 @@ fn fixed_step_order_5_on_the_oscillator() {
     let (e, m) =
         node_and_midpoint_errors(&Oscillator, (0.0, 10.0), &[0.0, 1.0], &hs, |t| Oscillator::exact(t).to_vec());
     check_orders("harmonic oscillator", &hs, &e, &m);
+}
+
+#[test]
+fn dense_output_beats_the_cubic_hermite_interpolant() {
+    // The plain cubic Hermite interpolant through the same nodes and slopes has an O(h^4)
+    // interpolation error; Shampine's fifth coefficient removes the leading term, so the
+    // crate's dense output must be clearly better and converge faster at step midpoints.
+    let hs = halvings(0.4);
+    let span = (0.0, 8.0);
+    let mut dense_err = Vec::new();
+    let mut hermite_err = Vec::new();
+    for &h in &hs {
+        let sol = fixed_run(&ExpSin, span, &[1.0], h);
+        let (mut worst_dense, mut worst_hermite): (f64, f64) = (0.0, 0.0);
+        for (i, w) in sol.t.windows(2).enumerate() {
+            let (y0, y1) = (sol.y_at(i)[0], sol.y_at(i + 1)[0]);
+            let (mut f0, mut f1) = ([0.0], [0.0]);
+            ExpSin.rhs(w[0], &[y0], &mut f0);
+            ExpSin.rhs(w[1], &[y1], &mut f1);
+            let dt = w[1] - w[0];
+            let t_mid = 0.5 * (w[0] + w[1]);
+            let hermite = 0.5 * (y0 + y1) + dt * (f0[0] - f1[0]) / 8.0;
+            let exact = ExpSin::exact(t_mid);
+            worst_hermite = worst_hermite.max((hermite - exact).abs());
+            worst_dense = worst_dense.max((dense_at(&sol, t_mid)[0] - exact).abs());
+        }
+        dense_err.push(worst_dense);
+        hermite_err.push(worst_hermite);
+    }
+    let p_dense = log_log_slope(&hs, &dense_err);
+    let p_hermite = log_log_slope(&hs, &hermite_err);
+    eprintln!(
+        "midpoints: dense {} slope {p_dense:.3}; cubic Hermite {} slope {p_hermite:.3}",
+        sci(&dense_err),
+        sci(&hermite_err)
+    );
+    assert!((3.7..=4.3).contains(&p_hermite), "Hermite slope {p_hermite}");
+    assert!(p_dense >= p_hermite + 0.5, "dense {p_dense} vs Hermite {p_hermite}");
+    for (d, hm) in dense_err.iter().zip(&hermite_err) {
+        assert!(d < hm, "dense error {d:e} not below Hermite error {hm:e}");
+    }
 }
 
 #[test]

@@ -21,7 +21,7 @@ from .params import PARAM_NAMES, SHORTHANDS, Params, param_info
 from .simulate import rhs, simulate, zero_state
 from .solution import STATE_NAMES, Solution, Stats
 
-OBSERVABLE_NAMES: tuple[str, ...] = tuple(QUANTITY_NAMES[len(STATE_NAMES):])
+OBSERVABLE_NAMES: tuple[str, ...] = tuple(QUANTITY_NAMES[len(STATE_NAMES) :])
 
 __all__ = [
     "OBSERVABLE_NAMES",

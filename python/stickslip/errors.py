@@ -1,4 +1,4 @@
-"""Exception types of stickslip: input errors are ``ValueError``s, numerical failures ``RuntimeError``s."""
+"""Exception types: input errors are ``ValueError``s, numerical failures ``RuntimeError``s."""
 
 from __future__ import annotations
 

@@ -47,8 +47,14 @@ def param_info(name: str) -> dict[str, Any]:
     if name not in _DOCS:
         raise ParameterError(f"unknown parameter '{name}'", name)
     _, symbol, unit, kind, default, doc = _DOCS[name]
-    return {"name": name, "symbol": symbol, "unit": unit, "rule": kind, "default": default,
-            "doc": doc}
+    return {
+        "name": name,
+        "symbol": symbol,
+        "unit": unit,
+        "rule": kind,
+        "default": default,
+        "doc": doc,
+    }
 
 
 def _as_float(key: str, value: object) -> float:
@@ -71,6 +77,8 @@ class Params(Mapping[str, float]):
     """
 
     __slots__ = ("_array", "_values")
+    _array: npt.NDArray[np.float64]
+    _values: dict[str, float]
 
     def __init__(self, **overrides: float) -> None:
         values = dict(_DEFAULTS)
@@ -86,7 +94,7 @@ class Params(Mapping[str, float]):
                 raise ParameterError(_unknown_message(key), key)
         values.update(indexed)
         array = np.array([values[n] for n in PARAM_NAMES], dtype=float)
-        for name, v in zip(PARAM_NAMES, array):
+        for name, v in zip(PARAM_NAMES, array, strict=True):
             if not math.isfinite(v):
                 raise ParameterError(f"parameter '{name}' must be finite, got {v}", name)
         _core.validate_params(array)

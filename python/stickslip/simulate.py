@@ -53,8 +53,9 @@ def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
         i = int(bad[0])
-        raise InitialStateError(f"{what}[{i}] ({STATE_NAMES[i]}) must be finite, got {arr[i]}",
-                                what)
+        raise InitialStateError(
+            f"{what}[{i}] ({STATE_NAMES[i]}) must be finite, got {arr[i]}", what
+        )
     return arr
 
 
@@ -70,8 +71,9 @@ def _positive(name: str, value: float | None, *, allow_inf: bool = False) -> Non
 def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
     arr = np.atleast_1d(np.asarray(value, dtype=float))
     if arr.ndim != 1 or arr.size not in (1, len(STATE_NAMES)):
-        raise OptionError(f"{name} must be a scalar or have 16 entries, got shape {arr.shape}",
-                          name)
+        raise OptionError(
+            f"{name} must be a scalar or have 16 entries, got shape {arr.shape}", name
+        )
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise OptionError(f"{name} must be positive and finite, got {value!r}", name)
     return [float(v) for v in arr]
@@ -160,8 +162,11 @@ def simulate(
     atol_l = _tolerance("atol", atol)
     _positive("max_step", max_step, allow_inf=True)
     _positive("first_step", first_step)
-    for name, value in (("max_steps", max_steps), ("stiffness_interval", stiffness_interval),
-                        ("event_scan", event_scan)):
+    for name, value in (
+        ("max_steps", max_steps),
+        ("stiffness_interval", stiffness_interval),
+        ("event_scan", event_scan),
+    ):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
             raise OptionError(f"{name} must be a non-negative integer, got {value!r}", name)
     if max_steps < 1 or event_scan < 1:
@@ -172,8 +177,9 @@ def simulate(
     evs = tuple(events)
     for i, ev in enumerate(evs):
         if not isinstance(ev, Event):
-            raise EventError(f"events[{i}] must be a stickslip.Event, got {type(ev).__name__}",
-                             "events")
+            raise EventError(
+                f"events[{i}] must be a stickslip.Event, got {type(ev).__name__}", "events"
+            )
     raw = _core.solve(
         params.as_array(),
         (t0, t1),

@@ -99,7 +99,8 @@ class Solution:
     def __getitem__(self, name: str) -> Array:
         """A state component (``sol["phi1"]``) or an observable (``sol["N1"]``) at ``t``."""
         if name in _STATE_INDEX:
-            return self.y[_STATE_INDEX[name]]
+            row: Array = self.y[_STATE_INDEX[name]]
+            return row
         return self.observable(name)
 
     def observable(self, name: str) -> Array:
@@ -112,7 +113,8 @@ class Solution:
             hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
             raise KeyError(f"unknown quantity '{name}'{hint}")
         states = np.ascontiguousarray(self.y.T)
-        return _core.quantity(self.params.as_array(), name, states)
+        values: Array = _core.quantity(self.params.as_array(), name, states)
+        return values
 
     def __repr__(self) -> str:
         return (
@@ -130,11 +132,19 @@ class _DenseCall:
 
     @property
     def t_min(self) -> float:
-        return min(self._dense.span)
+        """Smallest time covered."""
+        return min(self._span())
 
     @property
     def t_max(self) -> float:
-        return max(self._dense.span)
+        """Largest time covered."""
+        return max(self._span())
+
+    def _span(self) -> tuple[float, float]:
+        span = self._dense.span
+        if span is None:
+            raise ValueError("the dense output is empty")
+        return span
 
     def __call__(self, t: float | npt.ArrayLike) -> Array:
         arr = np.asarray(t, dtype=float)
