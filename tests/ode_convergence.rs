@@ -17,13 +17,24 @@ fn halvings(h: f64) -> Vec<f64> {
 
 /// A fixed-step run with dense output; checks that the steps really were all `h`.
 fn fixed_run<S: System>(sys: &S, span: (f64, f64), y0: &[f64], h: f64) -> Solution {
-    let sol = run(sys, span, y0, &fixed_step_options(h), &Output::Steps, &[], true);
+    let sol = run(
+        sys,
+        span,
+        y0,
+        &fixed_step_options(h),
+        &Output::Steps,
+        &[],
+        true,
+    );
     assert_eq!(sol.outcome, Ok(Status::Finished));
     let n = ((span.1 - span.0) / h).round() as u64;
     assert_eq!(sol.stats.n_steps, n, "h = {h}: not a fixed-step run");
     assert_eq!(sol.stats.n_rejected, 0);
     for w in sol.t.windows(2) {
-        assert!(((w[1] - w[0]) - h).abs() <= 1e-12 * span.1.abs().max(1.0), "step {w:?} != {h}");
+        assert!(
+            ((w[1] - w[0]) - h).abs() <= 1e-12 * span.1.abs().max(1.0),
+            "step {w:?} != {h}"
+        );
     }
     sol
 }
@@ -66,13 +77,17 @@ fn check_orders(name: &str, hs: &[f64], end_err: &[f64], mid_err: &[f64]) {
     // Global error inside the steps is at least O(h^4).
     assert!(p_mid >= 3.8, "{name}: dense-output order {p_mid}");
     // The errors must be above rounding level for the slopes to mean anything.
-    assert!(end_err.iter().all(|&e| e > 1e-13), "{name}: errors at rounding level");
+    assert!(
+        end_err.iter().all(|&e| e > 1e-13),
+        "{name}: errors at rounding level"
+    );
 }
 
 #[test]
 fn fixed_step_order_5_on_exp_sin() {
     let hs = halvings(0.4);
-    let (e, m) = node_and_midpoint_errors(&ExpSin, (0.0, 8.0), &[1.0], &hs, |t| vec![ExpSin::exact(t)]);
+    let (e, m) =
+        node_and_midpoint_errors(&ExpSin, (0.0, 8.0), &[1.0], &hs, |t| vec![ExpSin::exact(t)]);
     check_orders("y' = y cos t", &hs, &e, &m);
 }
 
@@ -80,15 +95,18 @@ fn fixed_step_order_5_on_exp_sin() {
 fn fixed_step_order_5_on_riccati() {
     // Short span: over longer ones the end error is still pre-asymptotic at these step sizes.
     let hs = halvings(0.2);
-    let (e, m) = node_and_midpoint_errors(&Riccati, (0.0, 1.0), &[1.0], &hs, |t| vec![Riccati::exact(t)]);
+    let (e, m) = node_and_midpoint_errors(&Riccati, (0.0, 1.0), &[1.0], &hs, |t| {
+        vec![Riccati::exact(t)]
+    });
     check_orders("y' = -2 t y^2", &hs, &e, &m);
 }
 
 #[test]
 fn fixed_step_order_5_on_the_oscillator() {
     let hs = halvings(0.5);
-    let (e, m) =
-        node_and_midpoint_errors(&Oscillator, (0.0, 10.0), &[0.0, 1.0], &hs, |t| Oscillator::exact(t).to_vec());
+    let (e, m) = node_and_midpoint_errors(&Oscillator, (0.0, 10.0), &[0.0, 1.0], &hs, |t| {
+        Oscillator::exact(t).to_vec()
+    });
     check_orders("harmonic oscillator", &hs, &e, &m);
 }
 
@@ -126,8 +144,14 @@ fn dense_output_beats_the_cubic_hermite_interpolant() {
         sci(&dense_err),
         sci(&hermite_err)
     );
-    assert!((3.7..=4.3).contains(&p_hermite), "Hermite slope {p_hermite}");
-    assert!(p_dense >= p_hermite + 0.5, "dense {p_dense} vs Hermite {p_hermite}");
+    assert!(
+        (3.7..=4.3).contains(&p_hermite),
+        "Hermite slope {p_hermite}"
+    );
+    assert!(
+        p_dense >= p_hermite + 0.5,
+        "dense {p_dense} vs Hermite {p_hermite}"
+    );
     for (d, hm) in dense_err.iter().zip(&hermite_err) {
         assert!(d < hm, "dense error {d:e} not below Hermite error {hm:e}");
     }
@@ -153,7 +177,13 @@ fn order_5_also_backwards_in_time() {
 }
 
 /// Global error at the end of an adaptive run with `rtol = atol = tol`.
-fn adaptive_error<S: System>(sys: &S, span: (f64, f64), y0: &[f64], tol: f64, exact: &[f64]) -> f64 {
+fn adaptive_error<S: System>(
+    sys: &S,
+    span: (f64, f64),
+    y0: &[f64],
+    tol: f64,
+    exact: &[f64],
+) -> f64 {
     let sol = run_steps(sys, span, y0, &tol_options(tol));
     assert_eq!(sol.outcome, Ok(Status::Finished), "tol {tol}");
     assert_eq!(*sol.t.last().unwrap(), span.1);
@@ -169,19 +199,37 @@ fn error_is_proportional_to_the_tolerance_on_the_arenstorf_orbit() {
     let tols = &TOLS[2..];
     let err: Vec<f64> = tols
         .iter()
-        .map(|&tol| adaptive_error(&Arenstorf, (0.0, Arenstorf::PERIOD), &Arenstorf::Y0, tol, &Arenstorf::Y0))
+        .map(|&tol| {
+            adaptive_error(
+                &Arenstorf,
+                (0.0, Arenstorf::PERIOD),
+                &Arenstorf::Y0,
+                tol,
+                &Arenstorf::Y0,
+            )
+        })
         .collect();
     let p = log_log_slope(tols, &err);
-    eprintln!("Arenstorf: tols {tols:?}\n  errors {} slope {p:.3}", sci(&err));
-    assert!((0.7..=1.2).contains(&p), "tolerance proportionality slope {p}");
+    eprintln!(
+        "Arenstorf: tols {tols:?}\n  errors {} slope {p:.3}",
+        sci(&err)
+    );
+    assert!(
+        (0.7..=1.2).contains(&p),
+        "tolerance proportionality slope {p}"
+    );
 }
 
 #[test]
 fn error_is_proportional_to_and_within_100_tol_for_analytic_problems() {
     type Case<'a> = (&'a str, &'a dyn Fn(f64) -> f64);
     let cases: [Case; 2] = [
-        ("y' = y cos t", &|tol| adaptive_error(&ExpSin, (0.0, 10.0), &[1.0], tol, &[ExpSin::exact(10.0)])),
-        ("y' = -2 t y^2", &|tol| adaptive_error(&Riccati, (0.0, 10.0), &[1.0], tol, &[Riccati::exact(10.0)])),
+        ("y' = y cos t", &|tol| {
+            adaptive_error(&ExpSin, (0.0, 10.0), &[1.0], tol, &[ExpSin::exact(10.0)])
+        }),
+        ("y' = -2 t y^2", &|tol| {
+            adaptive_error(&Riccati, (0.0, 10.0), &[1.0], tol, &[Riccati::exact(10.0)])
+        }),
     ];
     for (name, err_of) in cases {
         let err: Vec<f64> = TOLS.iter().map(|&tol| err_of(tol)).collect();
@@ -189,18 +237,26 @@ fn error_is_proportional_to_and_within_100_tol_for_analytic_problems() {
         eprintln!("{name}: errors {} slope {p:.3}", sci(&err));
         assert!((0.7..=1.2).contains(&p), "{name}: slope {p}");
         for (tol, e) in TOLS.iter().zip(&err) {
-            assert!(*e <= 100.0 * tol, "{name}: error {e:e} > 100 tol at tol {tol:e}");
+            assert!(
+                *e <= 100.0 * tol,
+                "{name}: error {e:e} > 100 tol at tol {tol:e}"
+            );
         }
     }
     // The oscillator over ten periods (two components, absolute scale 1).
     let t_end = 20.0 * std::f64::consts::PI;
     let exact = Oscillator::exact(t_end);
-    let err: Vec<f64> =
-        TOLS.iter().map(|&tol| adaptive_error(&Oscillator, (0.0, t_end), &[0.0, 1.0], tol, &exact)).collect();
+    let err: Vec<f64> = TOLS
+        .iter()
+        .map(|&tol| adaptive_error(&Oscillator, (0.0, t_end), &[0.0, 1.0], tol, &exact))
+        .collect();
     let p = log_log_slope(&TOLS, &err);
     eprintln!("oscillator: errors {} slope {p:.3}", sci(&err));
     assert!((0.7..=1.2).contains(&p), "oscillator: slope {p}");
     for (tol, e) in TOLS.iter().zip(&err) {
-        assert!(*e <= 100.0 * tol, "oscillator: error {e:e} > 100 tol at tol {tol:e}");
+        assert!(
+            *e <= 100.0 * tol,
+            "oscillator: error {e:e} > 100 tol at tol {tol:e}"
+        );
     }
 }

@@ -65,7 +65,12 @@ impl Tree {
 fn trees_up_to(max_order: usize) -> Vec<Vec<Tree>> {
     let mut by_order = vec![vec![Tree::leaf()]];
     while by_order.len() < max_order {
-        let next: BTreeSet<Tree> = by_order.last().unwrap().iter().flat_map(Tree::grafts).collect();
+        let next: BTreeSet<Tree> = by_order
+            .last()
+            .unwrap()
+            .iter()
+            .flat_map(Tree::grafts)
+            .collect();
         by_order.push(next.into_iter().collect());
     }
     by_order
@@ -98,7 +103,9 @@ fn bhat(tab: &Tableau) -> [f64; S] {
 fn dense_weights_from_interpolant(tab: &Tableau, theta: f64) -> [f64; S] {
     let mut work = StepWork::new(S);
     for (j, kj) in work.k.iter_mut().enumerate() {
-        kj.iter_mut().enumerate().for_each(|(i, v)| *v = if i == j { 1.0 } else { 0.0 });
+        kj.iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = if i == j { 1.0 } else { 0.0 });
     }
     // y_new = y + h sum_j b_j k_j, componentwise b.
     work.y_new.copy_from_slice(&tab.b);
@@ -128,7 +135,9 @@ fn dense_weights_from_formula(b: &[f64; S], d: &[f64; S], theta: f64) -> [f64; S
 
 #[test]
 fn validate_accepts_the_dopri5_tableau() {
-    DOPRI5.validate(1e-15).expect("DOPRI5 is a consistent FSAL pair");
+    DOPRI5
+        .validate(1e-15)
+        .expect("DOPRI5 is a consistent FSAL pair");
     assert_eq!(DOPRI5.order, 5);
     assert_eq!(DOPRI5.error_order, 4);
 }
@@ -138,7 +147,10 @@ fn validate_catches_a_mistyped_coefficient() {
     // The check must be able to fail: perturb one digit-sized amount in a few places.
     let mut t = DOPRI5.clone();
     t.a[3][1] += 1e-9;
-    assert!(t.validate(1e-15).is_err(), "row sum of a must differ from c");
+    assert!(
+        t.validate(1e-15).is_err(),
+        "row sum of a must differ from c"
+    );
     let mut t = DOPRI5.clone();
     t.e[2] += 1e-9;
     assert!(t.validate(1e-15).is_err(), "sum of e must differ from 0");
@@ -180,7 +192,10 @@ fn propagated_weights_satisfy_all_17_conditions_up_to_order_5() {
     assert_eq!(n_conditions, 17);
     // ... and it is exactly of order 5: some order-6 condition fails.
     let r6 = residuals(&DOPRI5, &DOPRI5.b, &trees_up_to(6)[5], 1.0);
-    assert!(max_abs(&r6) > 1e-5, "DOPRI5 should not be of order 6: {r6:?}");
+    assert!(
+        max_abs(&r6) > 1e-5,
+        "DOPRI5 should not be of order 6: {r6:?}"
+    );
 }
 
 #[test]
@@ -189,7 +204,11 @@ fn embedded_weights_are_of_order_4_but_not_5() {
     let w = bhat(&DOPRI5);
     for (q, ts) in trees.iter().take(4).enumerate() {
         let r = residuals(&DOPRI5, &w, ts, 1.0);
-        assert!(max_abs(&r) <= 1e-14, "order {} residuals of bhat {r:?}", q + 1);
+        assert!(
+            max_abs(&r) <= 1e-14,
+            "order {} residuals of bhat {r:?}",
+            q + 1
+        );
     }
     let r5 = residuals(&DOPRI5, &w, &trees[4], 1.0);
     assert!(max_abs(&r5) > 1e-5, "bhat must not be of order 5: {r5:?}");
@@ -210,7 +229,10 @@ fn dense_weights_from_interpolant_match_the_documented_form() {
         let from_code = dense_weights_from_interpolant(&DOPRI5, theta);
         let by_hand = dense_weights_from_formula(&DOPRI5.b, &DOPRI5.d, theta);
         for i in 0..S {
-            assert!((from_code[i] - by_hand[i]).abs() <= 1e-14, "theta {theta} weight {i}");
+            assert!(
+                (from_code[i] - by_hand[i]).abs() <= 1e-14,
+                "theta {theta} weight {i}"
+            );
         }
     }
     // End points: nothing at theta = 0, the propagated weights at theta = 1.
@@ -229,12 +251,19 @@ fn dense_weights_satisfy_the_order_conditions_up_to_order_4() {
         let w = dense_weights_from_interpolant(&DOPRI5, theta);
         for (q, ts) in trees.iter().take(4).enumerate() {
             let r = residuals(&DOPRI5, &w, ts, theta);
-            assert!(max_abs(&r) <= 1e-14, "theta {theta}, order {}: {r:?}", q + 1);
+            assert!(
+                max_abs(&r) <= 1e-14,
+                "theta {theta}, order {}: {r:?}",
+                q + 1
+            );
         }
         // Shampine's extension is of order 4 only: inside the step some order-5 condition fails.
         if theta < 1.0 {
             let r5 = residuals(&DOPRI5, &w, &trees[4], theta);
-            assert!(max_abs(&r5) > 1e-7, "theta {theta}: unexpectedly of order 5");
+            assert!(
+                max_abs(&r5) > 1e-7,
+                "theta {theta}: unexpectedly of order 5"
+            );
         }
     }
 }
@@ -269,7 +298,15 @@ fn dense_output_is_c1_across_the_step_ends() {
     for i in 0..S {
         let e0 = if i == 0 { 1.0 } else { 0.0 };
         let e1 = if i == S - 1 { 1.0 } else { 0.0 };
-        assert!((d0[i] - e0).abs() < 1e-8, "derivative at 0, weight {i}: {}", d0[i]);
-        assert!((d1[i] - e1).abs() < 1e-8, "derivative at 1, weight {i}: {}", d1[i]);
+        assert!(
+            (d0[i] - e0).abs() < 1e-8,
+            "derivative at 0, weight {i}: {}",
+            d0[i]
+        );
+        assert!(
+            (d1[i] - e1).abs() < 1e-8,
+            "derivative at 1, weight {i}: {}",
+            d1[i]
+        );
     }
 }

@@ -7,10 +7,10 @@
 //! divides by the pendulum length) or a bob on its repelling body (`r_i -> 0`, where Eq. (5)
 //! diverges) ends the run with a message instead of NaNs.
 
-use super::forces::{normal_forces, Forces};
+use super::forces::normal_forces;
 use super::params::{ParamError, Params};
 use super::rhs::rhs;
-use super::state::{DX1, DX2, N_STATES, STATE_NAMES};
+use super::state::{DX1, DX2, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
 use crate::ode::System;
 
 /// Relative threshold below which a pendulum length `l_i0 + dx_i` (relative to `l_i0`) or a
@@ -83,10 +83,19 @@ impl System for StickSlip {
                 ));
             }
         }
-        let f = Forces::new(p, y);
-        let bobs = [(1, p.kappa1, f.r1, p.L1), (2, p.kappa2, f.r2, p.L2)];
-        for (i, kappa, r, depth) in bobs {
-            if kappa > 0.0 && r <= SINGULAR_FRACTION * depth {
+        // Called after every accepted step: compute only the two distances r_i of Eq. (5), not
+        // the full set of forces, and only where a repelling body acts at all.
+        let bobs = [
+            (1, p.kappa1, y[X1], y[PHI1], p.l10 + y[DX1], p.L1),
+            (2, p.kappa2, y[X2], y[PHI2], p.l20 + y[DX2], p.L2),
+        ];
+        for (i, kappa, x, phi, rho, depth) in bobs {
+            if kappa == 0.0 {
+                continue;
+            }
+            let (sin, cos) = phi.sin_cos();
+            let r = (x + rho * sin).hypot(depth - rho * cos);
+            if r <= SINGULAR_FRACTION * depth {
                 return Err(format!(
                     "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa}) at \
                      t = {t} s"

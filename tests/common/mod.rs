@@ -186,7 +186,11 @@ pub fn never() -> impl FnMut() -> bool {
 
 /// Options with `rtol = atol = tol` and otherwise the defaults.
 pub fn tol_options(tol: f64) -> Options {
-    Options { rtol: vec![tol], atol: vec![tol], ..Options::default() }
+    Options {
+        rtol: vec![tol],
+        atol: vec![tol],
+        ..Options::default()
+    }
 }
 
 /// Options that make every step exactly `h` (the last one ends on `t_end`): the step ratio is
@@ -252,14 +256,19 @@ pub fn log_log_slope(x: &[f64], y: &[f64]) -> f64 {
 /// Largest absolute componentwise difference.
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Evaluates the run's dense output at `t`, panicking if `t` is outside it.
 pub fn dense_at(sol: &Solution, t: f64) -> Vec<f64> {
     let dense = sol.dense.as_ref().expect("dense output was requested");
     let mut out = vec![0.0; sol.n];
-    dense.eval(t, &mut out).unwrap_or_else(|| panic!("t = {t} outside the dense output"));
+    dense
+        .eval(t, &mut out)
+        .unwrap_or_else(|| panic!("t = {t} outside the dense output"));
     out
 }
 
