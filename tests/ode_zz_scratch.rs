@@ -1,31 +1,24 @@
 mod common;
 use common::*;
+use std::f64::consts::PI;
 use stickslip::ode::*;
-struct Forced(f64);
-impl System for Forced {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn rhs(&self, t: f64, y: &[f64], d: &mut [f64]) {
-        d[0] = -self.0 * (y[0] - t.cos());
-    }
-}
 #[test]
 fn scratch() {
-    for (lam, t_end) in [(1e4, 10.0), (1e5, 1.0), (1e5, 3.0)] {
-        for atol in [1e-6, 1e-9] {
-            let mut o = tol_options(1e-6);
-            o.atol = vec![atol];
-            let a = run_steps(&Forced(lam), (0.0, t_end), &[1.0], &o);
-            let b = run_steps(&StiffLinear { lambda: lam }, (0.0, t_end), &[1.0], &o);
-            let hl: Vec<f64> = a.t.windows(2).map(|w| (w[1] - w[0]) * lam).collect();
-            let above = hl.iter().filter(|&&x| x > 3.25).count();
-            eprintln!(
-                "lam {lam} T {t_end} atol {atol}: forced {} above {above}/{} | PR {}",
-                a.stats,
-                hl.len(),
-                b.stats
-            );
+    for lvl in [0.99, 0.999] {
+    for tol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
+        let opts = Options { rtol: vec![tol], atol: vec![tol], event_scan: 16, ..Options::default() };
+        let ev = [Event::new(move |_t, y: &[f64]| y[0] - lvl, Direction::Either, false)];
+        let sol = run(&Oscillator, (0.0, 2.0*PI), &[0.0, 1.0], &opts, &Output::Steps, &ev, false);
+        let a = f64::asin(lvl);
+        let both = sol.t.windows(2).any(|w| w[0] < a && w[1] > PI - a);
+        eprintln!("lvl {lvl} tol {tol}: both {both} found {:?} err {:?}", sol.events[0].t, sol.events[0].t.iter().zip([a, PI-a]).map(|(x,y)| x-y).collect::<Vec<_>>());
+    }}
+    for tol in [1e-8, 1e-10, 1e-12] {
+        for k in 0..3 {
+            let g2: Box<dyn Fn(f64, &[f64]) -> f64 + Send + Sync> = match k { 0 => Box::new(|_t, y: &[f64]| 3.0 * y[0]), 1 => Box::new(|_t, y: &[f64]| y[0] + y[0].powi(3)), _ => Box::new(|_t, y: &[f64]| y[0] * (2.0 + y[1]*y[1])) };
+            let ev = [Event::new(|_t, y: &[f64]| y[0], Direction::Falling, true), Event { g: g2, direction: Direction::Falling, terminal: true }];
+            let sol = run(&Oscillator, (0.0, 4.0), &[0.0, 1.0], &tol_options(tol), &Output::Steps, &ev, false);
+            eprintln!("tol {tol} k {k}: {:?} {:?} {:?}", sol.outcome, sol.events[0].t, sol.events[1].t);
         }
     }
 }
