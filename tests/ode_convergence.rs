@@ -195,8 +195,9 @@ const TOLS: [f64; 7] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
 #[test]
 fn error_is_proportional_to_the_tolerance_on_the_arenstorf_orbit() {
     // The orbit is periodic: after one period the exact solution is back at its initial value.
-    // At the loosest tolerances the orbit is qualitatively wrong, so the fit starts at 1e-6.
-    let tols = &TOLS[2..];
+    // At 1e-4 and 1e-5 the orbit is already qualitatively off (errors 0.3 and 0.1), which flattens
+    // the fit over the whole range a little; the asymptotic part alone is checked as well.
+    let tols = &TOLS[..];
     let err: Vec<f64> = tols
         .iter()
         .map(|&tol| {
@@ -217,6 +218,12 @@ fn error_is_proportional_to_the_tolerance_on_the_arenstorf_orbit() {
     assert!(
         (0.7..=1.2).contains(&p),
         "tolerance proportionality slope {p}"
+    );
+    let p_tight = log_log_slope(&tols[2..], &err[2..]);
+    eprintln!("  slope from 1e-6 on {p_tight:.3}");
+    assert!(
+        (0.7..=1.2).contains(&p_tight),
+        "slope {p_tight} for tol <= 1e-6"
     );
 }
 

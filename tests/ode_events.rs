@@ -10,13 +10,29 @@ use stickslip::ode::{Direction, Event, Options, Output, Solution, Status};
 
 /// A run of the oscillator `(sin t, cos t)` with the given events.
 fn oscillator_run(t_end: f64, events: &[Event<'_>], opts: &Options) -> Solution {
-    run(&Oscillator, (0.0, t_end), &[0.0, 1.0], opts, &Output::Steps, events, true)
+    run(
+        &Oscillator,
+        (0.0, t_end),
+        &[0.0, 1.0],
+        opts,
+        &Output::Steps,
+        events,
+        true,
+    )
 }
 
 fn assert_times(found: &[f64], expected: &[f64], tol: f64, what: &str) {
-    assert_eq!(found.len(), expected.len(), "{what}: found {found:?}, expected {expected:?}");
+    assert_eq!(
+        found.len(),
+        expected.len(),
+        "{what}: found {found:?}, expected {expected:?}"
+    );
     for (f, e) in found.iter().zip(expected) {
-        assert!((f - e).abs() <= tol, "{what}: found {f}, expected {e} (diff {:e})", f - e);
+        assert!(
+            (f - e).abs() <= tol,
+            "{what}: found {f}, expected {e} (diff {:e})",
+            f - e
+        );
     }
 }
 
@@ -28,13 +44,21 @@ fn zeros_of_sine_are_found_at_multiples_of_pi() {
     // g(0) = 0 exactly at the start: a zero at the initial point is not a crossing.
     let expected: Vec<f64> = (1..=10).map(|k| k as f64 * PI).collect();
     let rec = &sol.events[0];
-    let worst = rec.t.iter().zip(&expected).map(|(f, e)| (f - e).abs()).fold(0.0, f64::max);
+    let worst = rec
+        .t
+        .iter()
+        .zip(&expected)
+        .map(|(f, e)| (f - e).abs())
+        .fold(0.0, f64::max);
     eprintln!("largest event-time error over 10 crossings: {worst:.3e}");
     assert_times(&rec.t, &expected, 1e-10, "y0 = 0");
     // The recorded states are the solution at the crossing: (0, +-1), within the accuracy.
     for (k, t) in rec.t.iter().enumerate() {
         let y = &rec.y[2 * k..2 * k + 2];
-        assert!(max_abs_diff(y, &Oscillator::exact(*t)) <= 1e-10, "state at event {k}: {y:?}");
+        assert!(
+            max_abs_diff(y, &Oscillator::exact(*t)) <= 1e-10,
+            "state at event {k}: {y:?}"
+        );
         assert!(y[0].abs() <= 1e-10);
     }
 }
@@ -101,11 +125,20 @@ fn terminal_index_and_earlier_crossings_of_other_events() {
     ];
     let sol = oscillator_run(20.0, &events, &tol_options(1e-10));
     assert_eq!(sol.outcome, Ok(Status::TerminalEvent(1)));
-    assert_times(&sol.events[0].t, &[PI], 1e-8, "non-terminal before the stop");
+    assert_times(
+        &sol.events[0].t,
+        &[PI],
+        1e-8,
+        "non-terminal before the stop",
+    );
     assert_times(&sol.events[1].t, &[5.0], 1e-12, "terminal at t = 5");
     assert_eq!(*sol.t.last().unwrap(), sol.events[1].t[0]);
     // A terminal event in the wrong direction does not stop anything.
-    let events = [Event::new(|t, _y: &[f64]| t - 5.0, Direction::Falling, true)];
+    let events = [Event::new(
+        |t, _y: &[f64]| t - 5.0,
+        Direction::Falling,
+        true,
+    )];
     let sol = oscillator_run(20.0, &events, &tol_options(1e-10));
     assert_eq!(sol.outcome, Ok(Status::Finished));
     assert!(sol.events[0].t.is_empty());
@@ -116,10 +149,23 @@ fn terminal_index_and_earlier_crossings_of_other_events() {
 fn many_crossings_inside_one_long_step_are_all_found() {
     // y' = -y with a loose tolerance takes steps of about one time unit, while the event
     // g = sin(50 t) crosses zero every pi/50 ~ 0.063: each step holds a dozen crossings.
-    let opts = Options { rtol: vec![1e-3], atol: vec![1e-6], event_scan: 64, ..Options::default() };
+    let opts = Options {
+        rtol: vec![1e-3],
+        atol: vec![1e-6],
+        event_scan: 64,
+        ..Options::default()
+    };
     let t_end = 10.0;
     let fast = |t: f64, _y: &[f64]| (50.0 * t).sin();
-    let sol = run(&Decay { lambda: 1.0 }, (0.0, t_end), &[1.0], &opts, &Output::Steps, &[Event::new(fast, Direction::Either, false)], false);
+    let sol = run(
+        &Decay { lambda: 1.0 },
+        (0.0, t_end),
+        &[1.0],
+        &opts,
+        &Output::Steps,
+        &[Event::new(fast, Direction::Either, false)],
+        false,
+    );
     assert_eq!(sol.outcome, Ok(Status::Finished));
     let steps: Vec<f64> = sol.t.windows(2).map(|w| w[1] - w[0]).collect();
     let longest = steps.iter().cloned().fold(0.0, f64::max);
@@ -127,8 +173,14 @@ fn many_crossings_inside_one_long_step_are_all_found() {
     // Premises: the steps are long enough to hold several crossings, and the scan is fine
     // enough that no sub-interval holds two.
     let multi = steps.iter().filter(|&&h| h > 2.0 * spacing).count();
-    eprintln!("{} steps, longest {longest:.3}, {multi} with >= 2 crossings", steps.len());
-    assert!(multi >= steps.len() / 2, "steps too short for the test: {steps:?}");
+    eprintln!(
+        "{} steps, longest {longest:.3}, {multi} with >= 2 crossings",
+        steps.len()
+    );
+    assert!(
+        multi >= steps.len() / 2,
+        "steps too short for the test: {steps:?}"
+    );
     assert!(longest / opts.event_scan as f64 <= 0.5 * spacing);
     let n_expected = (t_end / spacing).floor() as usize;
     let expected: Vec<f64> = (1..=n_expected).map(|k| k as f64 * spacing).collect();
@@ -137,25 +189,52 @@ fn many_crossings_inside_one_long_step_are_all_found() {
 
     // With the default scan of 4 samples per step the same run misses crossings (the check above
     // is therefore not vacuous).
-    let coarse = Options { event_scan: 4, ..opts.clone() };
-    let sol = run(&Decay { lambda: 1.0 }, (0.0, t_end), &[1.0], &coarse, &Output::Steps, &[Event::new(fast, Direction::Either, false)], false);
-    eprintln!("event_scan 4 finds {} of {n_expected}", sol.events[0].t.len());
+    let coarse = Options {
+        event_scan: 4,
+        ..opts.clone()
+    };
+    let sol = run(
+        &Decay { lambda: 1.0 },
+        (0.0, t_end),
+        &[1.0],
+        &coarse,
+        &Output::Steps,
+        &[Event::new(fast, Direction::Either, false)],
+        false,
+    );
+    eprintln!(
+        "event_scan 4 finds {} of {n_expected}",
+        sol.events[0].t.len()
+    );
     assert!(sol.events[0].t.len() < n_expected);
 }
 
 #[test]
 fn two_crossings_in_one_step_of_a_state_event() {
-    // g = y0 - 0.9 on the oscillator: sin t exceeds 0.9 on (asin 0.9, pi - asin 0.9), an
-    // interval of length 0.902, shorter than the steps at a loose tolerance, so one step holds
-    // both the rising and the falling crossing.
-    let opts = Options { rtol: vec![1e-4], atol: vec![1e-4], event_scan: 16, ..Options::default() };
-    let events = [Event::new(|_t, y: &[f64]| y[0] - 0.9, Direction::Either, false)];
-    let sol = oscillator_run(2.0 * PI, &events, &opts);
-    let a = 0.9f64.asin();
-    let step_holding_both = sol.t.windows(2).any(|w| w[0] < a && w[1] > PI - a);
-    assert!(step_holding_both, "no step spans both crossings: {:?}", sol.t);
-    // The location is limited by the loose tolerance (slope cos(asin 0.9) = 0.44).
-    assert_times(&sol.events[0].t, &[a, PI - a], 1e-3, "sin t = 0.9");
+    // g = y0 - 0.99 on the oscillator: sin t exceeds 0.99 only on (asin 0.99, pi - asin 0.99),
+    // an interval of length 0.28. With fixed steps of 0.6 the step [1.2, 1.8] holds both the
+    // rising and the falling crossing, and g is negative at both of its ends.
+    let a = 0.99f64.asin();
+    let h = 0.6;
+    let g = |_t: f64, y: &[f64]| y[0] - 0.99;
+    for (scan, expected) in [(8, vec![a, PI - a]), (1, vec![])] {
+        let opts = Options {
+            event_scan: scan,
+            ..common::fixed_step_options(h)
+        };
+        let sol = oscillator_run(2.0 * PI, &[Event::new(g, Direction::Either, false)], &opts);
+        assert!(
+            sol.t.windows(2).any(|w| w[0] < a && w[1] > PI - a),
+            "no step holds both crossings"
+        );
+        // The location is limited by the accuracy of the coarse steps (slope cos(asin 0.99) = 0.14).
+        assert_times(
+            &sol.events[0].t,
+            &expected,
+            1e-3,
+            &format!("sin t = 0.99, event_scan {scan}"),
+        );
+    }
 }
 
 #[test]
@@ -170,10 +249,17 @@ fn simultaneous_events_are_both_reported() {
     for (i, rec) in sol.events.iter().enumerate() {
         assert_times(&rec.t, &[PI], 1e-10, &format!("event {i}"));
     }
-    // Simultaneous terminal events: the run stops once, at pi, with both recorded.
+    // Simultaneous terminal events (two functions with the same zero set, so that their roots
+    // on the interpolant coincide): the run stops once, at pi, with both recorded. (With
+    // t - pi instead, the state event is located 1e-13 earlier on the interpolant, and the
+    // run rightly stops before t - pi has changed sign.)
     let events = [
         Event::new(|_t, y: &[f64]| y[0], Direction::Falling, true),
-        Event::new(|t, _y: &[f64]| t - PI, Direction::Rising, true),
+        Event::new(
+            |_t, y: &[f64]| y[0] * (2.0 + y[1] * y[1]),
+            Direction::Falling,
+            true,
+        ),
     ];
     let sol = oscillator_run(4.0, &events, &tol_options(1e-12));
     assert!(matches!(sol.outcome, Ok(Status::TerminalEvent(_))));
@@ -192,7 +278,15 @@ fn events_in_a_backward_run() {
         Event::new(|_t, y: &[f64]| y[0], Direction::Either, false),
         Event::new(|_t, y: &[f64]| y[0], Direction::Rising, false),
     ];
-    let sol = run(&Oscillator, (0.0, -7.0), &[0.0, 1.0], &tol_options(1e-12), &Output::Steps, &events, false);
+    let sol = run(
+        &Oscillator,
+        (0.0, -7.0),
+        &[0.0, 1.0],
+        &tol_options(1e-12),
+        &Output::Steps,
+        &events,
+        false,
+    );
     assert_eq!(sol.outcome, Ok(Status::Finished));
     assert_times(&sol.events[0].t, &[-PI, -2.0 * PI], 1e-10, "backward zeros");
     assert_times(&sol.events[1].t, &[-PI], 1e-10, "backward rising");
@@ -205,7 +299,15 @@ fn event_times_are_accurate_to_the_tolerance_on_a_decay() {
         Event::new(|_t, y: &[f64]| y[0] - 0.5, Direction::Falling, false),
         Event::new(|_t, y: &[f64]| y[0] - 0.1, Direction::Falling, true),
     ];
-    let sol = run(&Decay { lambda: 1.0 }, (0.0, 5.0), &[1.0], &tol_options(1e-12), &Output::Steps, &events, false);
+    let sol = run(
+        &Decay { lambda: 1.0 },
+        (0.0, 5.0),
+        &[1.0],
+        &tol_options(1e-12),
+        &Output::Steps,
+        &events,
+        false,
+    );
     assert_eq!(sol.outcome, Ok(Status::TerminalEvent(1)));
     assert_times(&sol.events[0].t, &[2f64.ln()], 1e-10, "y = 1/2");
     assert_times(&sol.events[1].t, &[10f64.ln()], 1e-10, "y = 0.1");

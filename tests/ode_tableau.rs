@@ -190,6 +190,11 @@ fn propagated_weights_satisfy_all_17_conditions_up_to_order_5() {
         assert!(max_abs(&r) <= 1e-14, "order {} residuals {r:?}", q + 1);
     }
     assert_eq!(n_conditions, 17);
+    let worst = trees
+        .iter()
+        .flat_map(|ts| residuals(&DOPRI5, &DOPRI5.b, ts, 1.0))
+        .fold(0.0, |m: f64, r| m.max(r.abs()));
+    eprintln!("b: largest residual of the 17 conditions {worst:.3e}");
     // ... and it is exactly of order 5: some order-6 condition fails.
     let r6 = residuals(&DOPRI5, &DOPRI5.b, &trees_up_to(6)[5], 1.0);
     assert!(
@@ -211,6 +216,8 @@ fn embedded_weights_are_of_order_4_but_not_5() {
         );
     }
     let r5 = residuals(&DOPRI5, &w, &trees[4], 1.0);
+    let shown: Vec<String> = r5.iter().map(|r| format!("{r:.2e}")).collect();
+    eprintln!("bhat: order-5 residuals [{}]", shown.join(", "));
     assert!(max_abs(&r5) > 1e-5, "bhat must not be of order 5: {r5:?}");
     // The error weights are the difference, so they annihilate all trees of order <= 4.
     for ts in trees.iter().take(4) {

@@ -1,9 +1,23 @@
 """Type stubs of the compiled core ``stickslip._core`` (kept honest by ``mypy.stubtest``)."""
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "OBSERVABLE_NAMES",
+    "OBSERVABLE_UNITS",
+    "PARAM_DOCS",
+    "PARAM_NAMES",
+    "STATE_NAMES",
+    "DenseSolution",
+    "__version__",
+    "quantity",
+    "rhs",
+    "solve",
+    "validate_params",
+]
 
 __version__: str
 PARAM_NAMES: list[str]
@@ -12,6 +26,7 @@ STATE_NAMES: list[str]
 OBSERVABLE_NAMES: list[str]
 OBSERVABLE_UNITS: list[str]
 
+@final
 class DenseSolution:
     @staticmethod
     def from_parts(

@@ -1,116 +1,290 @@
-"""The ``stickslip`` command line."""
+"""The ``stickslip`` command line: list, run and animate scenes, print fixed points."""
 
 from __future__ import annotations
 
 import argparse
-import json
+import dataclasses
 import math
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
-
-import numpy as np
+from typing import Any, NoReturn
 
 from . import __version__
 from .errors import InputError, IntegrationError
-from .params import Params
-from .simulate import simulate
-from .solution import STATE_NAMES, Solution
+from .scenes import Scene, list_scenes, load_scene
 
 __all__ = ["main"]
 
+#: The scenes ``run --all`` regenerates: every figure of the paper.
+PAPER_SCENES: tuple[str, ...] = tuple(f"fig{n:02d}" for n in range(3, 14))
+_FORMATS = ("png", "pdf", "svg")
+_EPILOG = (
+    "SCENE_OR_FILE is a packaged scene (see 'stickslip scenes') or a TOML file; "
+    "exit status: 0 success, 1 failed integration, 2 bad input."
+)
+
+
+class _UsageError(Exception):
+    """Raised instead of argparse's exit so that ``main`` returns 2 with a one-line message."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise _UsageError(message)
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got '{text}'")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got '{text}'") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got '{text}'")
+    return value
+
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="stickslip",
         description="Two coupled stick-slip oscillators with spring pendulums (paper Eq. (1)-(5)).",
+        epilog=_EPILOG,
     )
     parser.add_argument("--version", action="version", version=f"stickslip {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    scenes = sub.add_parser(
+        "scenes",
+        help="list the packaged scenes (or print one)",
+        description="List the packaged scenes with their descriptions, or print the TOML of "
+        "one (a starting point for your own scene file: 'extends = \"fig11\"').",
+    )
+    scenes.add_argument("name", nargs="?", help="print this scene's TOML source")
+
     run = sub.add_parser(
         "run",
-        help="simulate the paper's default case (Section 2) and write figures, data and a summary",
-        description="Simulate the paper's Section 2 case from the zero state and write "
-        "phi.<fmt> (phi_1(t), phi_2(t)), trajectories.<fmt>, solution.npz and summary.json.",
+        help="run a scene (or every paper figure with --all): figures and data",
+        description="Run a scene and write its figures (<out>/<scene>_<kind>.<fmt>) and data "
+        "(<scene>.npz with a JSON 'metadata' entry, plus <scene>.json). --all regenerates "
+        f"every figure of the paper ({PAPER_SCENES[0]}..{PAPER_SCENES[-1]}).",
+        epilog=_EPILOG,
     )
+    run.add_argument("scene", nargs="?", metavar="SCENE_OR_FILE", help="scene name or TOML file")
+    run.add_argument("--all", action="store_true", help="run every paper scene")
     run.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
-    run.add_argument("--t-end", type=float, default=20.0, help="end time in s (default: 20)")
-    run.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
-    run.add_argument("--atol", type=float, default=1e-10, help="absolute tolerance (default 1e-10)")
-    run.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="figure format")
+    run.add_argument("--format", choices=_FORMATS, default="png", help="figure format (png)")
+    run.add_argument("--dpi", type=_positive_float, help="figure resolution (default 100)")
+    run.add_argument("--no-data", action="store_true", help="write figures only")
+    run.add_argument(
+        "--t-end", type=float, help="end the run(s) at this time [s] instead of the scene's"
+    )
+    run.add_argument(
+        "--dry-run", action="store_true", help="list the scenes and files, run nothing"
+    )
+
+    fixed = sub.add_parser(
+        "fixed-points",
+        help="print the table of equilibria of a scene's parameters",
+        description="Compute the fixed points of a scene's parameters (default: the paper's "
+        "Section 2 values) with their stability, and print them as a table.",
+        epilog=_EPILOG,
+    )
+    fixed.add_argument("scene", nargs="?", metavar="SCENE_OR_FILE", help="scene name or file")
+
+    anim = sub.add_parser(
+        "animate",
+        help="write an animation (GIF or MP4) of a scene",
+        description="Simulate a scene with dense output and write an animation of the system.",
+        epilog=_EPILOG,
+    )
+    anim.add_argument("scene", metavar="SCENE_OR_FILE", help="scene name or TOML file")
+    anim.add_argument(
+        "-o", "--output", type=Path, required=True, help="output file, .gif or .mp4"
+    )
+    anim.add_argument("--fps", type=_positive_int, default=25, help="frames per second (25)")
+    anim.add_argument(
+        "--duration", type=_positive_float, help="video length [s] (default: the animation's)"
+    )
+    anim.add_argument("--t-end", type=float, help="simulate up to this time [s]")
     return parser
 
 
-def _summary(sol: Solution) -> dict[str, object]:
-    final = {name: float(v) for name, v in zip(STATE_NAMES, sol.y[:, -1], strict=True)}
-    return {
-        "stickslip_version": __version__,
-        "case": "paper Section 2 defaults, zero initial state",
-        "params": sol.params.to_dict(),
-        "t_end": float(sol.t[-1]),
-        "message": sol.message,
-        "stats": vars(sol.stats),
-        "final_state": final,
-        "final_phi_deg": [math.degrees(final["phi1"]), math.degrees(final["phi2"])],
-        "final_E_mech": float(sol.observable("E_mech")[-1]),
-    }
+def _with_t_end(scene: Scene, t_end: float | None) -> Scene:
+    if t_end is None or scene.run is None:
+        return scene
+    t0 = scene.run.t_span[0]
+    if not (math.isfinite(t_end) and t_end > t0):
+        raise InputError(f"--t-end must be a finite time after the start {t0:g} s, got {t_end}")
+    run = dataclasses.replace(scene.run, t_span=(t0, t_end))
+    return dataclasses.replace(scene, run=run)
 
 
-def _run(args: argparse.Namespace) -> int:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .plots import plot_angles, plot_trajectories
-
-    if not (math.isfinite(args.t_end) and args.t_end > 0):
-        raise InputError(f"--t-end must be a positive number, got {args.t_end}", "t_end")
-    params = Params()
-    sol = simulate(params, (0.0, args.t_end), rtol=args.rtol, atol=args.atol)
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-    plot_angles(sol, ax=ax)
-    ax.set_title("Paper Section 2 case: pendulum angles")
-    fig.savefig(out / f"phi.{args.format}")
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(5, 5), layout="constrained")
-    plot_trajectories(sol, ax=ax)
-    ax.set_title("Bob trajectories")
-    fig.savefig(out / f"trajectories.{args.format}")
-    plt.close(fig)
-    summary = _summary(sol)
-    np.savez_compressed(
-        out / "solution.npz",
-        t=sol.t,
-        y=sol.y,
-        state_names=np.array(STATE_NAMES),
-        metadata=np.array(json.dumps(summary)),
-    )
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    phi = summary["final_phi_deg"]
-    print(
-        f"t = 0..{args.t_end:g} s: {sol.stats.n_rhs} rhs evaluations, "
-        f"{sol.stats.n_accepted} steps; final phi1 = {phi[0]:.3f} deg, "  # type: ignore[index]
-        f"phi2 = {phi[1]:.3f} deg; wrote {out}/"  # type: ignore[index]
-    )
+def _cmd_scenes(args: argparse.Namespace) -> int:
+    if args.name is not None:
+        scene = load_scene(args.name)
+        for label, text in scene.texts:
+            print(f"# ---- {label}")
+            print(text.rstrip("\n"))
+        return 0
+    entries = list_scenes()
+    width = max(len(name) for name, _ in entries)
+    for name, description in entries:
+        print(f"{name:<{width}}  {description}")
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (2 for bad input, 1 for a failed integration)."""
-    args = _parser().parse_args(argv)
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .runner import FeatureMissingError, planned_files, run_scene
+
+    if args.all and args.scene is not None:
+        raise InputError("run: give a scene or --all, not both")
+    if not args.all and args.scene is None:
+        raise InputError("run: give a scene (a name from 'stickslip scenes' or a file) or --all")
+    names: Sequence[str | Path] = PAPER_SCENES if args.all else [args.scene]
+    scenes = [_with_t_end(load_scene(name), args.t_end) for name in names]
+    data = not args.no_data
+    if args.dry_run:
+        for scene in scenes:
+            span = f"t = {scene.run.t_span[0]:g}..{scene.run.t_span[1]:g} s" if scene.run else ""
+            print(f"{scene.name}  {span}  {scene.description}")
+            for path in planned_files(scene, args.out, args.format, data=data):
+                print(f"    {path}")
+        return 0
+    _writable(args.out)
+    start, failures = time.perf_counter(), 0
+    if args.all:
+        from tqdm import tqdm
+
+        bar = tqdm(scenes, desc="stickslip run --all", unit="scene", file=sys.stderr)
+        for scene in bar:
+            bar.set_postfix_str(scene.name)
+            try:
+                result = run_scene(scene, args.out, fmt=args.format, dpi=args.dpi, data=data)
+            except (IntegrationError, FeatureMissingError) as exc:
+                failures += 1
+                tqdm.write(f"stickslip: error: {scene.name}: {exc}", file=sys.stderr)
+                continue
+            tqdm.write(_summary(result))
+        print(
+            f"{len(scenes) - failures}/{len(scenes)} scenes in "
+            f"{time.perf_counter() - start:.1f} s; wrote {args.out}/"
+        )
+        return 1 if failures else 0
     try:
-        if args.command == "run":
-            return _run(args)
+        result = run_scene(scenes[0], args.out, fmt=args.format, dpi=args.dpi, data=data)
+    except FeatureMissingError as exc:
+        print(f"stickslip: error: {exc}", file=sys.stderr)
+        return 1
+    print(_summary(result))
+    for path in result.files:
+        print(f"    {path}")
+    return 0
+
+
+def _writable(out: Path) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output folder '{out}': {exc.strerror}") from None
+
+
+def _summary(result: Any) -> str:
+    scene, sol = result.scene, result.solution
+    parts = [f"{scene.name}: {result.seconds:.1f} s"]
+    if sol is not None:
+        parts.append(
+            f"t = {sol.t[0]:g}..{sol.t[-1]:g} s, {sol.stats.n_accepted} steps, "
+            f"{sol.stats.n_rhs} rhs; final phi1 = {sol['phi1'][-1]:+.3f}, "
+            f"phi2 = {sol['phi2'][-1]:+.3f} rad"
+        )
+    if result.fixed_points is not None:
+        n_stable = sum(bool(fp.stable) for fp in result.fixed_points)
+        parts.append(f"{len(result.fixed_points)} fixed points ({n_stable} stable)")
+    return "; ".join(parts)
+
+
+def _cmd_fixed_points(args: argparse.Namespace) -> int:
+    from .params import Params
+    from .runner import FeatureMissingError, _fixed_points_module
+
+    if args.scene is None:
+        params, title = Params(), "paper Section 2 parameters"
+    else:
+        scene = load_scene(args.scene)
+        params, title = scene.params, f"{scene.name}: {scene.description}"
+    try:
+        module = _fixed_points_module()
+    except FeatureMissingError as exc:
+        print(f"stickslip: error: {exc}", file=sys.stderr)
+        return 1
+    points = module.fixed_points(params)
+    print(title)
+    print(module.format_table(points))
+    return 0
+
+
+def _cmd_animate(args: argparse.Namespace) -> int:
+    out: Path = args.output
+    if out.suffix.lower() not in (".gif", ".mp4"):
+        raise InputError(f"animate: the output must end in .gif or .mp4, got '{out}'")
+    scene = _with_t_end(load_scene(args.scene), args.t_end)
+    if scene.run is None:
+        raise InputError(f"animate: scene '{scene.name}' has no [run] to animate")
+    try:
+        from .animation import write_animation
+    except ImportError as exc:
+        print(f"stickslip: error: animations are not available ({exc})", file=sys.stderr)
+        return 1
+    if out.parent != Path():
+        _writable(out.parent)
+    sol = scene.simulate(dense_output=True)
+    path = write_animation(sol, out, fps=args.fps, duration=args.duration, progress=True)
+    print(f"{scene.name}: wrote {path}")
+    return 0
+
+
+_COMMANDS = {
+    "scenes": _cmd_scenes,
+    "run": _cmd_run,
+    "fixed-points": _cmd_fixed_points,
+    "animate": _cmd_animate,
+}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status (0 success, 1 failed integration, 2 bad input).
+
+    Errors are reported as one line ``stickslip: error: ...`` on stderr, without traceback.
+    """
+    try:
+        args = _parser().parse_args(argv)
+    except _UsageError as exc:
+        print(f"stickslip: error: {exc}", file=sys.stderr)
+        return 2
+    except SystemExit as exc:  # --help and --version
+        return exc.code if isinstance(exc.code, int) else 0
+    try:
+        return _COMMANDS[args.command](args)
     except InputError as exc:
         print(f"stickslip: error: {exc}", file=sys.stderr)
         return 2
     except IntegrationError as exc:
-        print(f"stickslip: integration failed: {exc}", file=sys.stderr)
+        print(f"stickslip: error: integration failed at t = {exc.t:g} s: {exc}", file=sys.stderr)
         return 1
-    return 2
+    except KeyboardInterrupt:
+        print("stickslip: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

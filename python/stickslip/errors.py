@@ -37,6 +37,10 @@ class InputError(StickslipError, ValueError):
         #: Name of the offending field (parameter, option or argument), when there is one.
         self.field = field
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # The default (type, args) would drop ``field``: ``args`` holds the message only.
+        return (type(self), (str(self), self.field))
+
 
 class ParameterError(InputError):
     """A model parameter is unknown, of the wrong type or out of its range."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 from . import _core
@@ -42,7 +43,7 @@ class Event:
             close = difflib.get_close_matches(str(self.quantity), QUANTITY_NAMES, n=3)
             hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
             raise EventError(f"event quantity '{self.quantity}' is unknown{hint}", "quantity")
-        if isinstance(self.level, bool) or not isinstance(self.level, (int, float)):
+        if isinstance(self.level, bool) or not isinstance(self.level, numbers.Real):
             raise EventError(f"event level must be a real number, got {self.level!r}", "level")
         if not math.isfinite(self.level):
             raise EventError(f"event level must be finite, got {self.level}", "level")

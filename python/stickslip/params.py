@@ -45,7 +45,7 @@ SHORTHANDS: dict[str, tuple[str, str]] = _shorthands()
 def param_info(name: str) -> dict[str, Any]:
     """Symbol, unit, validation rule, default and meaning of parameter ``name``."""
     if name not in _DOCS:
-        raise ParameterError(f"unknown parameter '{name}'", name)
+        raise ParameterError(_unknown_message(name), name)
     _, symbol, unit, kind, default, doc = _DOCS[name]
     return {
         "name": name,
@@ -106,8 +106,17 @@ class Params(Mapping[str, float]):
     def __getitem__(self, key: str) -> float:
         try:
             return self._values[key]
-        except KeyError:
-            raise ParameterError(_unknown_message(key), key) from None
+        except (KeyError, TypeError):
+            raise ParameterError(_unknown_message(str(key)), str(key)) from None
+
+    # ``Mapping``'s ``in`` and ``get`` expect ``KeyError`` from ``__getitem__``; ours raises
+    # ``ParameterError`` (a ``ValueError``) with suggestions, so they are spelled out here.
+    def __contains__(self, key: object) -> bool:
+        return isinstance(key, str) and key in self._values
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """The value of ``key``, or ``default`` if it is not a parameter name."""
+        return self._values[key] if key in self else default
 
     def __iter__(self) -> Iterator[str]:
         return iter(PARAM_NAMES)
@@ -125,13 +134,17 @@ class Params(Mapping[str, float]):
     def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError("Params is immutable; use params.replace(...)")
 
+    def __delattr__(self, key: str) -> None:
+        raise AttributeError("Params is immutable; use params.replace(...)")
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Params):
             return NotImplemented
         return bool(np.array_equal(self._array, other._array))
 
     def __hash__(self) -> int:
-        return hash(self._array.tobytes())
+        # Hash the float values, not their bytes: 0.0 == -0.0 must hash alike (see __eq__).
+        return hash(tuple(self._array.tolist()))
 
     def __repr__(self) -> str:
         changed = {k: v for k, v in self._values.items() if v != _DEFAULTS[k]}

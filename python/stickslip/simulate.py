@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Sequence
 
 import numpy as np
@@ -36,6 +37,10 @@ _FAILURES: dict[str, type[IntegrationError]] = {
 }
 
 
+#: Largest value of the core's unsigned 64-bit counters (``max_steps``, ...).
+_U64_MAX = 2**64 - 1
+
+
 def zero_state() -> npt.NDArray[np.float64]:
     """The paper's initial condition: every state component zero, shape ``(16,)``."""
     return np.zeros(len(STATE_NAMES))
@@ -62,14 +67,17 @@ def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
 def _positive(name: str, value: float | None, *, allow_inf: bool = False) -> None:
     if value is None:
         return
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and value > 0
     if ok and (allow_inf or math.isfinite(value)):
         return
     raise OptionError(f"{name} must be a positive number, got {value!r}", name)
 
 
 def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    try:
+        arr = np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError) as exc:
+        raise OptionError(f"{name} must be a number or 16 numbers: {exc}", name) from None
     if arr.ndim != 1 or arr.size not in (1, len(STATE_NAMES)):
         raise OptionError(
             f"{name} must be a scalar or have 16 entries, got shape {arr.shape}", name
@@ -77,6 +85,31 @@ def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise OptionError(f"{name} must be positive and finite, got {value!r}", name)
     return [float(v) for v in arr]
+
+
+def _times(t_eval: npt.ArrayLike, t0: float, t1: float) -> npt.NDArray[np.float64]:
+    """``t_eval`` as a contiguous 1-D array, checked with ``field="t_eval"`` in the errors."""
+    try:
+        te = np.ascontiguousarray(t_eval, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TimeSpanError(f"t_eval must be an array of times: {exc}", "t_eval") from None
+    if te.ndim != 1:
+        raise TimeSpanError(f"t_eval must be 1-dimensional, got shape {te.shape}", "t_eval")
+    lo, hi = min(t0, t1), max(t0, t1)
+    outside = np.flatnonzero(~((te >= lo) & (te <= hi)))  # NaN is outside too
+    if outside.size:
+        i = int(outside[0])
+        raise TimeSpanError(f"t_eval[{i}] = {te[i]} lies outside t_span [{t0}, {t1}]", "t_eval")
+    steps = np.diff(te) * math.copysign(1.0, t1 - t0)
+    back = np.flatnonzero(steps <= 0)
+    if back.size:
+        raise TimeSpanError(
+            "t_eval must be strictly monotone in the direction of integration "
+            f"(t_eval[{int(back[0]) + 1}] = {te[int(back[0]) + 1]} follows "
+            f"{te[int(back[0])]})",
+            "t_eval",
+        )
+    return te
 
 
 def simulate(
@@ -162,18 +195,18 @@ def simulate(
     atol_l = _tolerance("atol", atol)
     _positive("max_step", max_step, allow_inf=True)
     _positive("first_step", first_step)
-    for name, value in (
-        ("max_steps", max_steps),
-        ("stiffness_interval", stiffness_interval),
-        ("event_scan", event_scan),
+    for name, value, least in (
+        ("max_steps", max_steps, 1),
+        ("stiffness_interval", stiffness_interval, 0),
+        ("event_scan", event_scan, 1),
     ):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-            raise OptionError(f"{name} must be a non-negative integer, got {value!r}", name)
-    if max_steps < 1 or event_scan < 1:
-        raise OptionError("max_steps and event_scan must be at least 1", "max_steps")
-    te = None
-    if t_eval is not None:
-        te = np.ascontiguousarray(t_eval, dtype=float).ravel()
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise OptionError(f"{name} must be an integer, got {value!r}", name)
+        if value < least:
+            raise OptionError(f"{name} must be at least {least}, got {value!r}", name)
+        if value > _U64_MAX:
+            raise OptionError(f"{name} must be at most 2**64 - 1, got {value!r}", name)
+    te = None if t_eval is None else _times(t_eval, t0, t1)
     evs = tuple(events)
     for i, ev in enumerate(evs):
         if not isinstance(ev, Event):

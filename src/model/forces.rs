@@ -9,6 +9,7 @@
 //! makes Eq. (1) explicit.
 
 use super::params::Params;
+use super::real::Real;
 use super::state::{
     DX1, DX1_DOT, DX2, DX2_DOT, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1, X1_DOT, X2,
     X2_DOT,
@@ -18,128 +19,131 @@ use super::state::{
 ///
 /// Field names follow the paper's symbols; the `sin_phi_i`, `cos_phi_i` and `rho_i` fields are
 /// kept so that the right-hand side evaluates each trigonometric function once.
+///
+/// Generic over the scalar type ([`Real`]): `Forces` (that is `Forces<f64>`) for values, and
+/// `Forces<Dual<N>>` when the derivatives are carried along (see [`crate::model::jacobian`]).
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Forces {
+pub struct Forces<T = f64> {
     /// Coupling force between the blocks, `P = k (x2 - x1) + c (x2_dot - x1_dot)` (N).
-    pub P: f64,
+    pub P: T,
     /// Horizontal force of element `k1x, c1x`:
     /// `P1x = k1x (l1y theta1 + x1) + c1x (l1y theta1_dot + x1_dot)` (N).
-    pub P1x: f64,
+    pub P1x: T,
     /// Vertical force of element `k1y, c1y`: `P1y = k1y l1x theta1 + c1y l1x theta1_dot` (N).
-    pub P1y: f64,
+    pub P1y: T,
     /// Horizontal force of element `k2x, c2x` (mirrored sign of `x2`):
     /// `P2x = k2x (l2y theta2 - x2) + c2x (l2y theta2_dot - x2_dot)` (N).
-    pub P2x: f64,
+    pub P2x: T,
     /// Vertical force of element `k2y, c2y`: `P2y = k2y l2x theta2 + c2y l2x theta2_dot` (N).
-    pub P2y: f64,
+    pub P2y: T,
     /// Tension of pendulum spring 1, `T1 = kp1 dx1 + cp1 dx1_dot` (N) (positive pulls the bob
     /// towards the block).
-    pub T1: f64,
+    pub T1: T,
     /// Tension of pendulum spring 2, `T2 = kp2 dx2 + cp2 dx2_dot` (N).
-    pub T2: f64,
+    pub T2: T,
     /// Horizontal component of the pendulum-1 spring force, `Q1x = T1 sin(phi1)` (N).
-    pub Q1x: f64,
+    pub Q1x: T,
     /// Vertical component of the pendulum-1 spring force, `Q1y = T1 cos(phi1)` (N).
-    pub Q1y: f64,
+    pub Q1y: T,
     /// Horizontal component of the pendulum-2 spring force, `Q2x = T2 sin(phi2)` (N).
-    pub Q2x: f64,
+    pub Q2x: T,
     /// Vertical component of the pendulum-2 spring force, `Q2y = T2 cos(phi2)` (N).
-    pub Q2y: f64,
+    pub Q2y: T,
     /// `sin(phi1)`.
-    pub sin_phi1: f64,
+    pub sin_phi1: T,
     /// `cos(phi1)`.
-    pub cos_phi1: f64,
+    pub cos_phi1: T,
     /// `sin(phi2)`.
-    pub sin_phi2: f64,
+    pub sin_phi2: T,
     /// `cos(phi2)`.
-    pub cos_phi2: f64,
+    pub cos_phi2: T,
     /// Length of pendulum 1, `rho1 = l10 + dx1` (m).
-    pub rho1: f64,
+    pub rho1: T,
     /// Length of pendulum 2, `rho2 = l20 + dx2` (m).
-    pub rho2: f64,
+    pub rho2: T,
     /// Horizontal bob-1 position, `xp1 = x1 + (l10 + dx1) sin(phi1)` (m).
-    pub xp1: f64,
+    pub xp1: T,
     /// Vertical bob-1 position (belt level is 0), `yp1 = -(l10 + dx1) cos(phi1)` (m).
-    pub yp1: f64,
+    pub yp1: T,
     /// Horizontal bob-2 position, `xp2 = x2 + (l20 + dx2) sin(phi2)` (m).
-    pub xp2: f64,
+    pub xp2: T,
     /// Vertical bob-2 position, `yp2 = -(l20 + dx2) cos(phi2)` (m).
-    pub yp2: f64,
+    pub yp2: T,
     /// Horizontal offset of bob 1 from its repelling body at `(0, -L1)`, `r1x = xp1` (m).
-    pub r1x: f64,
+    pub r1x: T,
     /// Vertical offset of bob 1 from its repelling body, `r1y = yp1 + L1` (m).
-    pub r1y: f64,
+    pub r1y: T,
     /// Horizontal offset of bob 2 from its repelling body, `r2x = xp2` (m).
-    pub r2x: f64,
+    pub r2x: T,
     /// Vertical offset of bob 2 from its repelling body, `r2y = yp2 + L2` (m).
-    pub r2y: f64,
+    pub r2y: T,
     /// Distance of bob 1 from its repelling body, `r1 = |(r1x, r1y)|` (m).
-    pub r1: f64,
+    pub r1: T,
     /// Distance of bob 2 from its repelling body, `r2 = |(r2x, r2y)|` (m).
-    pub r2: f64,
+    pub r2: T,
     /// Repelling force on bob 1, `F1x = kappa1 r1x / r1^3` (Eq. (5)) (N); exactly 0 when
     /// `kappa1 == 0`.
-    pub F1x: f64,
+    pub F1x: T,
     /// Repelling force on bob 1, `F1y = kappa1 r1y / r1^3` (Eq. (5)) (N).
-    pub F1y: f64,
+    pub F1y: T,
     /// Repelling force on bob 2, `F2x = kappa2 r2x / r2^3` (Eq. (5)) (N).
-    pub F2x: f64,
+    pub F2x: T,
     /// Repelling force on bob 2, `F2y = kappa2 r2y / r2^3` (Eq. (5)) (N).
-    pub F2y: f64,
+    pub F2y: T,
     /// Normal force between block 1 and the belt, `N1 = M1 g + P1y + Q1y` (N).
-    pub N1: f64,
+    pub N1: T,
     /// Normal force between block 2 and the belt, `N2 = M2 g + P2y + Q2y` (N).
-    pub N2: f64,
+    pub N2: T,
     /// Belt velocity relative to block 1, `v_rel1 = v_dr - x1_dot` (m/s).
-    pub v_rel1: f64,
+    pub v_rel1: T,
     /// Belt velocity relative to block 2, `v_rel2 = v_dr - x2_dot` (m/s).
-    pub v_rel2: f64,
+    pub v_rel2: T,
     /// Friction force of the belt on block 1, Eq. (3) (N).
-    pub Ffr1: f64,
+    pub Ffr1: T,
     /// Friction force of the belt on block 2, Eq. (3) (N).
-    pub Ffr2: f64,
+    pub Ffr2: T,
 }
 
 /// The pendulum terms of one oscillator; a private building block of [`Forces::new`].
-struct Pendulum {
-    sin: f64,
-    cos: f64,
-    rho: f64,
-    tension: f64,
-    qx: f64,
-    qy: f64,
-    xp: f64,
-    yp: f64,
-    rx: f64,
-    ry: f64,
-    r: f64,
-    fx: f64,
-    fy: f64,
+struct Pendulum<T> {
+    sin: T,
+    cos: T,
+    rho: T,
+    tension: T,
+    qx: T,
+    qy: T,
+    xp: T,
+    yp: T,
+    rx: T,
+    ry: T,
+    r: T,
+    fx: T,
+    fy: T,
 }
 
 /// Pendulum spring tension `T = kp dx + cp dx_dot`: the magnitude of `Q_i` in the paper.
 #[inline]
-fn tension(kp: f64, cp: f64, dx: f64, dx_dot: f64) -> f64 {
-    kp * dx + cp * dx_dot
+fn tension<T: Real>(kp: f64, cp: f64, dx: T, dx_dot: T) -> T {
+    dx * kp + dx_dot * cp
 }
 
 /// Spring force, bob position and repelling force of one pendulum hanging from a block at `x`.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn pendulum(
-    x: f64,
-    phi: f64,
-    dx: f64,
-    dx_dot: f64,
+fn pendulum<T: Real>(
+    x: T,
+    phi: T,
+    dx: T,
+    dx_dot: T,
     l0: f64,
     kp: f64,
     cp: f64,
     depth: f64,
     kappa: f64,
-) -> Pendulum {
+) -> Pendulum<T> {
     let (sin, cos) = phi.sin_cos();
-    let rho = l0 + dx;
+    let rho = dx + l0;
     let t = tension(kp, cp, dx, dx_dot);
     let xp = x + rho * sin;
     let yp = -rho * cos;
@@ -151,9 +155,9 @@ fn pendulum(
     // With kappa == 0 the force must vanish exactly even at r = 0, where kappa * rx / r^3 would
     // be 0 * inf = NaN; Section 3 of the paper uses kappa = 0.
     let (fx, fy) = if kappa == 0.0 {
-        (0.0, 0.0)
+        (T::constant(0.0), T::constant(0.0))
     } else {
-        let s = kappa / (r2 * r);
+        let s = T::constant(kappa) / (r2 * r);
         (s * rx, s * ry)
     };
     Pendulum {
@@ -176,29 +180,31 @@ fn pendulum(
 /// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`.
 ///
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
+/// The step is decided on the value of `N`, so at `N = 0` exactly (where Eq. (2) gives 0) the
+/// derivative returned is the one of the contact-lost side, zero.
 #[inline]
-fn friction(n: f64, v_rel: f64, mu_st: f64, delta: f64, eps: f64) -> f64 {
-    if n > 0.0 {
-        n * (v_rel / eps).tanh() * mu_st / (1.0 + delta * v_rel.abs())
+fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, eps: f64) -> T {
+    if n.value() > 0.0 {
+        n * (v_rel / eps).tanh() * mu_st / (v_rel.abs() * delta + 1.0)
     } else {
-        0.0
+        T::constant(0.0)
     }
 }
 
 /// Vertical force of element `k_iy, c_iy`, `P_iy = k_iy l_ix theta_i + c_iy l_ix theta_i_dot`.
 #[inline]
-fn p_y(kiy: f64, ciy: f64, lix: f64, theta: f64, theta_dot: f64) -> f64 {
-    kiy * lix * theta + ciy * lix * theta_dot
+fn p_y<T: Real>(kiy: f64, ciy: f64, lix: f64, theta: T, theta_dot: T) -> T {
+    theta * (kiy * lix) + theta_dot * (ciy * lix)
 }
 
-impl Forces {
+impl<T: Real> Forces<T> {
     /// Evaluates every term at the state `y` (layout of [`crate::model::state`]).
     ///
     /// # Panics
     ///
     /// If `y` has fewer than 16 components.
     #[inline]
-    pub fn new(p: &Params, y: &[f64]) -> Forces {
+    pub fn new(p: &Params, y: &[T]) -> Forces<T> {
         let y = &y[..super::state::N_STATES];
         let pen1 = pendulum(
             y[X1], y[PHI1], y[DX1], y[DX1_DOT], p.l10, p.kp1, p.cp1, p.L1, p.kappa1,
@@ -206,16 +212,16 @@ impl Forces {
         let pen2 = pendulum(
             y[X2], y[PHI2], y[DX2], y[DX2_DOT], p.l20, p.kp2, p.cp2, p.L2, p.kappa2,
         );
-        let coupling = p.k * (y[X2] - y[X1]) + p.c * (y[X2_DOT] - y[X1_DOT]);
-        let p1x = p.k1x * (p.l1y * y[THETA1] + y[X1]) + p.c1x * (p.l1y * y[THETA1_DOT] + y[X1_DOT]);
-        let p2x = p.k2x * (p.l2y * y[THETA2] - y[X2]) + p.c2x * (p.l2y * y[THETA2_DOT] - y[X2_DOT]);
+        let coupling = (y[X2] - y[X1]) * p.k + (y[X2_DOT] - y[X1_DOT]) * p.c;
+        let p1x = (y[THETA1] * p.l1y + y[X1]) * p.k1x + (y[THETA1_DOT] * p.l1y + y[X1_DOT]) * p.c1x;
+        let p2x = (y[THETA2] * p.l2y - y[X2]) * p.k2x + (y[THETA2_DOT] * p.l2y - y[X2_DOT]) * p.c2x;
         let p1y = p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]);
         let p2y = p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]);
         // The vertical equation of Eq. (1) with the belt holding y_i = 0 gives the normal force.
-        let n1 = p.M1 * p.g + p1y + pen1.qy;
-        let n2 = p.M2 * p.g + p2y + pen2.qy;
-        let v_rel1 = p.v_dr - y[X1_DOT];
-        let v_rel2 = p.v_dr - y[X2_DOT];
+        let n1 = p1y + p.M1 * p.g + pen1.qy;
+        let n2 = p2y + p.M2 * p.g + pen2.qy;
+        let v_rel1 = T::constant(p.v_dr) - y[X1_DOT];
+        let v_rel2 = T::constant(p.v_dr) - y[X2_DOT];
         Forces {
             P: coupling,
             P1x: p1x,

@@ -4,26 +4,34 @@
 //! * [`params`]: the 42 parameters with the Section 2 defaults and validation;
 //! * [`state`]: the layout of the 16-component state vector;
 //! * [`forces`]: every force and geometric term of Eq. (1)-(5) at one state;
-//! * [`rhs`](mod@rhs): the first-order right-hand side of Eq. (1);
+//! * [`rhs`](mod@rhs): the first-order right-hand side of Eq. (1), generic over the scalar [`Real`]
+//!   (`f64`, or [`Dual`] numbers for exact derivatives);
+//! * [`jacobian`](mod@jacobian): the exact Jacobian of the right-hand side by dual numbers;
 //! * [`energy`]: mechanical energy, damper and friction powers (the energy balance);
 //! * [`observables`]: named derived quantities for output and analysis;
 //! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`].
 //!
 //! This module is pure Rust; the Python binding only converts and calls.
 
+pub mod dual;
 pub mod energy;
 pub mod forces;
+pub mod jacobian;
 pub mod observables;
 pub mod params;
+pub mod real;
 pub mod rhs;
 pub mod state;
 pub mod stick_slip;
 
+pub use dual::Dual;
 pub use forces::{normal_forces, Forces};
+pub use jacobian::{jacobian, rhs_and_jacobian, static_jacobian};
 pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
 pub use params::{
     param_doc, ParamDoc, ParamError, ParamKind, Params, N_PARAMS, PARAM_DOCS, PARAM_NAMES,
 };
-pub use rhs::rhs;
+pub use real::Real;
+pub use rhs::{rhs, rhs_generic};
 pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};
 pub use stick_slip::{StickSlip, SINGULAR_FRACTION};

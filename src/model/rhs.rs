@@ -26,6 +26,7 @@
 
 use super::forces::Forces;
 use super::params::Params;
+use super::real::Real;
 use super::state::{
     DX1_DOT, DX2_DOT, N_DOF, N_STATES, PHI1_DOT, PHI2_DOT, THETA1, THETA1_DOT, THETA2, THETA2_DOT,
     X1_DOT, X2_DOT,
@@ -35,13 +36,24 @@ use super::state::{
 /// [`crate::model::state`]).
 ///
 /// The first eight components are the velocities `y[8..16]`, the last eight the accelerations
-/// of Eq. (1). Does not allocate.
+/// of Eq. (1). Does not allocate. This is [`rhs_generic`] for `f64`.
 ///
 /// # Panics
 ///
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline]
 pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
+    rhs_generic(p, y, dydt);
+}
+
+/// [`rhs`] for any scalar type [`Real`]: with [`crate::model::dual::Dual`] numbers it carries the
+/// derivatives of `dydt` along (forward-mode differentiation), with `f64` it is [`rhs`].
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline]
+pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
     // Slicing once lets the compiler drop the bounds checks on the constant indices below.
     let y = &y[..N_STATES];
     let dydt = &mut dydt[..N_STATES];
@@ -55,9 +67,9 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 
     // Eq. (1), pressing bodies: B_i theta_i'' + c_i theta_i' + k_i theta_i = -l_iy P_ix - l_ix P_iy.
     let theta1_dd =
-        (-p.c1 * y[THETA1_DOT] - p.k1 * y[THETA1] - p.l1y * f.P1x - p.l1x * f.P1y) / p.B1;
+        (y[THETA1_DOT] * -p.c1 - y[THETA1] * p.k1 - f.P1x * p.l1y - f.P1y * p.l1x) / p.B1;
     let theta2_dd =
-        (-p.c2 * y[THETA2_DOT] - p.k2 * y[THETA2] - p.l2y * f.P2x - p.l2x * f.P2y) / p.B2;
+        (y[THETA2_DOT] * -p.c2 - y[THETA2] * p.k2 - f.P2x * p.l2y - f.P2y * p.l2x) / p.B2;
 
     // Eq. (1), bobs, projected on e_r and e_phi (see the module docs).
     let (dx1_dd, phi1_dd) = bob(
@@ -102,23 +114,23 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 /// accelerates horizontally with `x_dd`, from the bob equations of Eq. (1).
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn bob(
-    x_dd: f64,
-    rho: f64,
-    rho_dot: f64,
-    phi_dot: f64,
-    sin: f64,
-    cos: f64,
-    tension: f64,
-    fx: f64,
-    fy: f64,
+fn bob<T: Real>(
+    x_dd: T,
+    rho: T,
+    rho_dot: T,
+    phi_dot: T,
+    sin: T,
+    cos: T,
+    tension: T,
+    fx: T,
+    fy: T,
     m: f64,
     g: f64,
-) -> (f64, f64) {
+) -> (T, T) {
     let mg = m * g;
-    let radial = (-tension + mg * cos + fx * sin - fy * cos) / m;
-    let tangential = (-mg * sin + fx * cos + fy * sin) / m;
+    let radial = (-tension + cos * mg + fx * sin - fy * cos) / m;
+    let tangential = (sin * -mg + fx * cos + fy * sin) / m;
     let dx_dd = rho * phi_dot * phi_dot - x_dd * sin + radial;
-    let phi_dd = (-2.0 * rho_dot * phi_dot - x_dd * cos + tangential) / rho;
+    let phi_dd = (rho_dot * -2.0 * phi_dot - x_dd * cos + tangential) / rho;
     (dx_dd, phi_dd)
 }

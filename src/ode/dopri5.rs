@@ -24,6 +24,9 @@ use super::tableau::DOPRI5;
 const INTERRUPT_EVERY: u64 = 32;
 /// Bracket width, as a fraction of the step, to which crossings are located.
 const EVENT_THETA_TOL: f64 = 1e-12;
+/// Smallest step fraction at which a retry is aimed at a switching surface (see
+/// `aim_at_switch`); below it the crossing is the surface the run has just restarted from.
+const MIN_AIM_THETA: f64 = 1e-3;
 
 /// A caller's check, polled during the run; returning `true` stops it with
 /// [`FailureKind::Interrupted`].
@@ -243,7 +246,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
                         self.stats.n_rejected += 1;
                     }
                     last = false;
-                    h = h_next;
+                    h = self.aim_at_switch(h, h_next);
                     continue;
                 }
                 Decision::Accept { h_next } => h_next,
@@ -286,6 +289,46 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             } else {
                 h_next
             };
+        }
+    }
+
+    /// After a rejected attempt of size `h` (controller proposal `h_next`): if a switching
+    /// function changed sign over the attempt, aim the retry at the surface instead of letting
+    /// the controller shrink its way through the kink by repeated rejections.
+    ///
+    /// The crossing is located on the rejected attempt's interpolant; that is only a guess, but
+    /// the retry then ends a hair past the surface, its stages sample the old right-hand side,
+    /// and the scan of the accepted step locates the surface precisely. The retry is never
+    /// longer than the controller's proposal, so repeated rejections still shrink the step.
+    fn aim_at_switch(&mut self, h: f64, h_next: f64) -> f64 {
+        if self.sw_prev.is_empty() || non_finite_slice(&self.work.y_new) {
+            return h_next;
+        }
+        let sw = Switches(self.sys);
+        let tab = &DOPRI5;
+        self.seg.build(tab, self.t, h, &self.y, &self.work);
+        let theta_tol = 1e-6;
+        let n_scan = self.opts.event_scan;
+        let found = self.sw_scan.scan(
+            &sw,
+            &self.seg,
+            &self.sw_prev,
+            1.0,
+            Some(&self.work.y_new),
+            n_scan,
+            theta_tol,
+        );
+        match found.first() {
+            // A crossing at the very start is the surface just restarted from: nothing to aim at.
+            Some(c) if c.bracket.hi > MIN_AIM_THETA => {
+                let aimed = c.bracket.hi * h;
+                if aimed.abs() < h_next.abs() {
+                    aimed
+                } else {
+                    h_next
+                }
+            }
+            _ => h_next,
         }
     }
 
@@ -442,6 +485,11 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             outcome: self.outcome,
         }
     }
+}
+
+/// Whether any component is NaN or infinite.
+fn non_finite_slice(v: &[f64]) -> bool {
+    v.iter().any(|x| !x.is_finite())
 }
 
 /// The time at step fraction `theta`; exactly the step end (which may have been snapped to the

@@ -114,10 +114,12 @@ pub struct Arenstorf;
 
 impl Arenstorf {
     pub const MU: f64 = 0.012277471;
-    /// Initial values of the periodic orbit.
-    pub const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24];
-    /// Its period: the solution returns to `Y0` at `t = PERIOD`.
-    pub const PERIOD: f64 = 17.065_216_560_157_962_558_891_720_624_9;
+    /// Initial values of the periodic orbit (`y2'(0) = -2.00158510637908252240537862224`,
+    /// rounded to `f64`).
+    pub const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_4];
+    /// Its period `17.0652165601579625588917206249` (rounded to `f64`): the solution returns to
+    /// `Y0` at `t = PERIOD`.
+    pub const PERIOD: f64 = 17.065_216_560_157_964;
 }
 
 impl System for Arenstorf {

@@ -1,0 +1,296 @@
+"""Running a scene: simulate it, draw its figures and write its data files (the CLI's ``run``).
+
+Data format: ``<name>.npz`` (numpy's zip of arrays, readable without stickslip) with the arrays
+``t`` (n,), ``y`` (16, n), ``state_names``, ``observables`` (25, n), ``observable_names``,
+``observable_units`` and ``metadata``, a JSON string (0-d unicode array) holding the scene
+(every parameter, initial state, run options, the TOML text of the scene and of the scenes it
+extends), the package version and the outcome of the run; the same JSON is written next to it
+as ``<name>.json`` for reading by eye. Fixed-point scenes add ``fp_y`` (k, 16),
+``fp_eigenvalues`` (k, 16), ``fp_stable`` (k,) and a table ``<name>_fixed_points.txt``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import __version__, _core
+from .scenes import Scene
+from .solution import STATE_NAMES, Solution
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = ["FeatureMissingError", "SceneResult", "planned_files", "run_scene"]
+
+OBSERVABLES: tuple[str, ...] = tuple(_core.OBSERVABLE_NAMES)
+DATA_FORMAT = "stickslip-scene-output"
+DATA_FORMAT_VERSION = 1
+
+
+class FeatureMissingError(RuntimeError):
+    """A scene needs a module that is not available (e.g. ``stickslip.fixed_points``)."""
+
+
+@dataclass
+class SceneResult:
+    """What :func:`run_scene` did."""
+
+    scene: Scene
+    solution: Solution | None
+    fixed_points: list[Any] | None
+    files: list[Path] = field(default_factory=list)
+    seconds: float = 0.0
+
+
+def _fixed_points_module() -> Any:
+    try:
+        from . import fixed_points
+    except ImportError as exc:
+        raise FeatureMissingError(
+            f"fixed points are not available in this build (stickslip.fixed_points: {exc})"
+        ) from None
+    return fixed_points
+
+
+def planned_files(scene: Scene, out: Path, fmt: str = "png", *, data: bool = True) -> list[Path]:
+    """The files :func:`run_scene` writes for ``scene`` into ``out``."""
+    files = [out / f"{scene.name}_{kind}.{fmt}" for kind in scene.outputs.figures]
+    if data and scene.outputs.data:
+        files += [out / f"{scene.name}.npz", out / f"{scene.name}.json"]
+    if data and scene.outputs.fixed_points:
+        files += [out / f"{scene.name}_fixed_points.txt", out / f"{scene.name}_fixed_points.json"]
+    return files
+
+
+def run_scene(
+    scene: Scene, out: Path, *, fmt: str = "png", dpi: float | None = None, data: bool = True
+) -> SceneResult:
+    """Simulates ``scene`` (if its outputs need it), computes its fixed points (if asked), and
+    writes its figures (``<out>/<name>_<kind>.<fmt>``) and, if ``data``, its data files.
+
+    Raises
+    ------
+    IntegrationError
+        The simulation failed (nothing is written).
+    FeatureMissingError
+        The scene needs fixed points and ``stickslip.fixed_points`` is missing.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    start = time.perf_counter()
+    result = SceneResult(scene, None, None)
+    if scene.outputs.needs_fixed_points:
+        result.fixed_points = list(_fixed_points_module().fixed_points(scene.params))
+    if scene.outputs.needs_solution:
+        result.solution = scene.simulate()
+    out.mkdir(parents=True, exist_ok=True)
+    for kind in scene.outputs.figures:
+        fig = _FIGURES[kind](result)
+        fig.suptitle(scene.description, fontsize="medium")
+        path = out / f"{scene.name}_{kind}.{fmt}"
+        fig.savefig(path, dpi=dpi if dpi is not None else "figure")
+        plt.close(fig)
+        result.files.append(path)
+    if data:
+        result.files += _write_data(result, out)
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+# -- figures ------------------------------------------------------------------------------------
+
+
+def _new(rows: int = 1, cols: int = 1, size: tuple[float, float] = (7.0, 3.8)) -> Any:
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(rows, cols, figsize=size, layout="constrained", squeeze=False)
+
+
+def _solution(result: SceneResult) -> Solution:
+    assert result.solution is not None  # guaranteed by Outputs.needs_solution
+    return result.solution
+
+
+def _fig_angles(result: SceneResult) -> Figure:
+    from .plots import plot_angles
+
+    fig, ax = _new()
+    plot_angles(_solution(result), ax=ax[0, 0], lw=0.8)
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_trajectories(result: SceneResult) -> Figure:
+    from .plots import plot_trajectories
+
+    fig, ax = _new(size=(5.5, 5.0))
+    plot_trajectories(_solution(result), ax=ax[0, 0], lw=0.6)
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_phase(result: SceneResult) -> Figure:
+    from .plots import plot_phase
+
+    fig, ax = _new(1, 2, (9.0, 4.0))
+    for i in (1, 2):
+        plot_phase(_solution(result), f"phi{i}", ax=ax[0, i - 1], color=f"C{i - 1}")
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_forces(result: SceneResult) -> Figure:
+    from .plots import plot_forces
+
+    fig, ax = _new(2, 1, (7.0, 5.5))
+    for i in (1, 2):
+        plot_forces(_solution(result), ax=ax[i - 1, 0], oscillators=(i,))
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_velocities(result: SceneResult) -> Figure:
+    from .plots import plot_velocities
+
+    fig, ax = _new()
+    plot_velocities(_solution(result), ax=ax[0, 0], lw=0.8)
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_energy(result: SceneResult) -> Figure:
+    from .plots import plot_energy
+
+    fig, ax = _new()
+    plot_energy(_solution(result), ax=ax[0, 0])
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_sync(result: SceneResult) -> Figure:
+    from .plots import plot_angles, plot_sync
+
+    fig, ax = _new(2, 1, (7.0, 5.0))
+    plot_angles(_solution(result), ax=ax[0, 0], lw=0.5)
+    plot_sync(_solution(result), ax=ax[1, 0])
+    ax[1, 0].sharex(ax[0, 0])
+    return fig  # type: ignore[no-any-return]
+
+
+def _fig_configurations(result: SceneResult) -> Figure:
+    from .plots import plot_configuration
+
+    points = result.fixed_points or []
+    cols = 2 if len(points) <= 4 else 4
+    rows = max(1, -(-len(points) // cols))
+    fig, ax = _new(rows, cols, (3.2 * cols, 1.9 * rows + 0.5))
+    for k, axis in enumerate(ax.flat):
+        if k >= len(points):
+            axis.set_axis_off()
+            continue
+        fp = points[k]
+        kind = "stable" if fp.stable else f"unstable ({fp.n_unstable})"
+        plot_configuration(
+            result.scene.params, fp.y, ax=axis, title=f"({k + 1}) {fp.label}: {kind}"
+        )
+        axis.label_outer()
+    return fig  # type: ignore[no-any-return]
+
+
+_FIGURES: dict[str, Callable[[SceneResult], Figure]] = {
+    "angles": _fig_angles,
+    "trajectories": _fig_trajectories,
+    "phase": _fig_phase,
+    "forces": _fig_forces,
+    "velocities": _fig_velocities,
+    "energy": _fig_energy,
+    "sync": _fig_sync,
+    "configurations": _fig_configurations,
+}
+
+
+# -- data ---------------------------------------------------------------------------------------
+
+
+def _metadata(result: SceneResult) -> dict[str, Any]:
+    meta: dict[str, Any] = {
+        "format": DATA_FORMAT,
+        "format_version": DATA_FORMAT_VERSION,
+        "stickslip_version": __version__,
+        "scene": result.scene.to_dict(),
+        "units": {
+            "t": "s",
+            "states": {n: _state_unit(n) for n in STATE_NAMES},
+            "observables": dict(zip(OBSERVABLES, _core.OBSERVABLE_UNITS, strict=True)),
+        },
+    }
+    sol = result.solution
+    if sol is not None:
+        meta["result"] = {
+            "status": sol.status,
+            "success": sol.success,
+            "message": sol.message,
+            "n_points": int(sol.t.size),
+            "t_final": float(sol.t[-1]),
+            "final_state": {n: float(v) for n, v in zip(STATE_NAMES, sol.y[:, -1], strict=True)},
+            "stats": vars(sol.stats),
+        }
+    return meta
+
+
+def _state_unit(name: str) -> str:
+    unit = "rad" if name.startswith(("theta", "phi")) else "m"
+    return f"{unit}/s" if name.endswith("_dot") else unit
+
+
+def _write_data(result: SceneResult, out: Path) -> list[Path]:
+    scene, files = result.scene, []
+    meta = _metadata(result)
+    arrays: dict[str, Any] = {}
+    if scene.outputs.fixed_points and result.fixed_points is not None:
+        fps = _fixed_points_module()
+        points = result.fixed_points
+        meta["fixed_points"] = [
+            {
+                "label": fp.label,
+                "stable": bool(fp.stable),
+                "n_unstable": int(fp.n_unstable),
+                "residual": float(fp.residual),
+                "state": {n: float(v) for n, v in zip(STATE_NAMES, fp.y, strict=True)},
+            }
+            for fp in points
+        ]
+        table = out / f"{scene.name}_fixed_points.txt"
+        table.write_text(f"{scene.description}\n\n{fps.format_table(points)}\n")
+        arrays |= {
+            "fp_y": np.array([fp.y for fp in points]),
+            "fp_eigenvalues": np.array([fp.eigenvalues for fp in points]),
+            "fp_stable": np.array([bool(fp.stable) for fp in points]),
+        }
+        sidecar = out / f"{scene.name}_fixed_points.json"
+        sidecar.write_text(json.dumps(meta, indent=1) + "\n")
+        files += [table, sidecar]
+    if scene.outputs.data and result.solution is not None:
+        sol = result.solution
+        states = np.ascontiguousarray(sol.y.T)
+        params = scene.params.as_array()
+        npz = out / f"{scene.name}.npz"
+        np.savez_compressed(
+            npz,
+            t=sol.t,
+            y=sol.y,
+            state_names=np.array(STATE_NAMES),
+            observables=np.array([_core.quantity(params, n, states) for n in OBSERVABLES]),
+            observable_names=np.array(OBSERVABLES),
+            observable_units=np.array(_core.OBSERVABLE_UNITS),
+            metadata=np.array(json.dumps(meta)),
+            **arrays,
+        )
+        sidecar = out / f"{scene.name}.json"
+        sidecar.write_text(json.dumps(meta, indent=1) + "\n")
+        files += [npz, sidecar]
+    return files

@@ -1,0 +1,563 @@
+"""Scenes: TOML files naming a run of the model (parameters, initial state, integrator options,
+outputs), with the paper's Figs. 3-13 shipped in ``stickslip/scenes/``.
+
+A scene file has the top-level keys ``name`` (default: the file's stem), ``description`` (one
+line, citing the figure) and ``extends`` (another scene: a packaged scene's name, or a path
+ending in ``.toml`` relative to the extending file), and the tables
+
+``[params]``
+    Overrides of the paper's Section 2 values, keyed as :class:`~stickslip.Params` (shorthands
+    such as ``m`` or ``kappa`` set both oscillators).
+``[initial]``
+    Initial state by :data:`~stickslip.STATE_NAMES`; components not given are zero.
+``[run]``
+    ``t_end`` (span ``[0, t_end]``) or ``t_span = [t0, t1]``; ``method`` (only ``"dopri5"``);
+    ``rtol``, ``atol``, ``max_step``, ``max_steps`` as in :func:`~stickslip.simulate`;
+    ``samples``: the number of uniform output times, or ``"steps"`` for every accepted step.
+``[outputs]``
+    ``figures``: a list of :data:`FIGURE_KINDS`; ``data``: write the solution;
+    ``fixed_points``: compute and write the equilibria of the scene's parameters.
+
+``extends`` merges tables key by key, the extending file winning; ``t_end`` and ``t_span``
+replace each other, and so do a shorthand and the indexed keys it sets. Every error names the
+file and the key path; unknown tables and keys are errors.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from importlib.resources.abc import Traversable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import InputError, ParameterError
+from .params import PARAM_NAMES, SHORTHANDS, Params
+from .simulate import simulate
+from .solution import STATE_NAMES, Solution
+
+__all__ = [
+    "FIGURE_KINDS",
+    "METHODS",
+    "Outputs",
+    "RunOptions",
+    "Scene",
+    "SceneError",
+    "list_scenes",
+    "load_scene",
+]
+
+#: Figure kinds a scene may ask for (``[outputs].figures``); ``configurations`` draws the fixed
+#: points (Figs. 3-4), the others a solution.
+FIGURE_KINDS: tuple[str, ...] = (
+    "angles",
+    "trajectories",
+    "phase",
+    "forces",
+    "velocities",
+    "energy",
+    "sync",
+    "configurations",
+)
+#: Integration methods (``[run].method``).
+METHODS: tuple[str, ...] = ("dopri5",)
+
+_TABLES = ("params", "initial", "run", "outputs")
+_TOP_KEYS = ("name", "description", "extends", *_TABLES)
+_RUN_KEYS = ("t_end", "t_span", "method", "rtol", "atol", "max_step", "max_steps", "samples")
+_OUTPUT_KEYS = ("figures", "data", "fixed_points")
+_PARAM_KEYS = (*PARAM_NAMES, *SHORTHANDS)
+# Defaults of [run]: simulate()'s, so that a scene and a plain call agree.
+_RUN_DEFAULTS: dict[str, Any] = {
+    "method": "dopri5",
+    "rtol": 1e-6,
+    "atol": 1e-9,
+    "max_step": math.inf,
+    "max_steps": 100_000,
+    "samples": "steps",
+}
+
+
+class SceneError(InputError):
+    """A scene file is missing, unreadable, not TOML, or has an invalid key or value.
+
+    Attributes
+    ----------
+    file : str or None
+        The file at fault (``fig06.toml`` for a packaged scene, else the path as given); None
+        for a scene name that does not exist.
+    key : str or None
+        The key path (``[run].rtol``), when there is one.
+    """
+
+    def __init__(self, file: str | None, message: str, key: str | None = None) -> None:
+        where = "".join(f"{part}: " for part in (file, key) if part)
+        super().__init__(where + message, key)
+        self.file = file
+        self.key = key
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """Integrator options of a scene (``[run]``)."""
+
+    t_span: tuple[float, float]
+    """Start and end time [s]."""
+    method: str = "dopri5"
+    """Integration method; only Dormand-Prince 5(4) for now."""
+    rtol: float = 1e-6
+    """Relative tolerance."""
+    atol: float = 1e-9
+    """Absolute tolerance."""
+    max_step: float = math.inf
+    """Largest step [s]."""
+    max_steps: int = 100_000
+    """Largest number of steps."""
+    samples: int | None = None
+    """Number of uniform output times, or None for every accepted step."""
+
+    def t_eval(self) -> npt.NDArray[np.float64] | None:
+        """The output times, shape ``(samples,)``, or None (every accepted step)."""
+        if self.samples is None:
+            return None
+        return np.linspace(self.t_span[0], self.t_span[1], self.samples)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly form (``max_step = inf`` as the string ``"inf"``)."""
+        return {
+            "t_span": list(self.t_span),
+            "method": self.method,
+            "rtol": self.rtol,
+            "atol": self.atol,
+            "max_step": self.max_step if math.isfinite(self.max_step) else "inf",
+            "max_steps": self.max_steps,
+            "samples": "steps" if self.samples is None else self.samples,
+        }
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """What running a scene writes (``[outputs]``)."""
+
+    figures: tuple[str, ...] = ()
+    """Figure kinds, from :data:`FIGURE_KINDS`."""
+    data: bool = True
+    """Write the solution (``.npz`` with JSON metadata, and a ``.json`` sidecar)."""
+    fixed_points: bool = False
+    """Compute the fixed points of the scene's parameters and write their table."""
+
+    @property
+    def needs_solution(self) -> bool:
+        """Whether the outputs need a simulation (anything but fixed-point configurations)."""
+        return self.data or any(f != "configurations" for f in self.figures)
+
+    @property
+    def needs_fixed_points(self) -> bool:
+        """Whether the outputs need the fixed points."""
+        return self.fixed_points or "configurations" in self.figures
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """A loaded, validated scene.
+
+    Attributes
+    ----------
+    name, description : str
+        Identity and one-line description.
+    params : Params
+        The model parameters.
+    y0 : ndarray, shape (16,)
+        Initial state in :data:`~stickslip.STATE_NAMES` order.
+    run : RunOptions or None
+        Integrator options; None when the outputs need no simulation.
+    outputs : Outputs
+        Figures and data to write.
+    source : Path or None
+        The scene's file (None when it has no file system path).
+    texts : tuple of (str, str)
+        ``(file label, TOML text)`` of the scene and every scene it extends, the scene first.
+    """
+
+    name: str
+    description: str
+    params: Params
+    y0: npt.NDArray[np.float64]
+    run: RunOptions | None
+    outputs: Outputs
+    source: Path | None = None
+    texts: tuple[tuple[str, str], ...] = field(default=(), repr=False)
+
+    def initial_state(self) -> dict[str, float]:
+        """The initial state keyed by state name."""
+        return {n: float(v) for n, v in zip(STATE_NAMES, self.y0, strict=True)}
+
+    def simulate(self, *, dense_output: bool = False) -> Solution:
+        """Runs the scene with its options (raises :class:`~stickslip.IntegrationError`)."""
+        if self.run is None:
+            raise SceneError(self.name, "this scene has no [run] (its outputs need no solution)")
+        run = self.run
+        return simulate(
+            self.params,
+            run.t_span,
+            self.y0,
+            rtol=run.rtol,
+            atol=run.atol,
+            t_eval=run.t_eval(),
+            dense_output=dense_output,
+            max_step=run.max_step,
+            max_steps=run.max_steps,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly description: every parameter, the initial state, options, sources."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "source": str(self.source) if self.source is not None else None,
+            "params": self.params.to_dict(),
+            "initial": self.initial_state(),
+            "run": self.run.to_dict() if self.run is not None else None,
+            "outputs": {
+                "figures": list(self.outputs.figures),
+                "data": self.outputs.data,
+                "fixed_points": self.outputs.fixed_points,
+            },
+            "texts": [{"file": label, "text": text} for label, text in self.texts],
+        }
+
+
+# -- sources ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Source:
+    label: str  # for messages: "fig06.toml" or the path as given
+    identity: str  # for cycle detection
+    text: str
+    path: Path | None  # file system path, when there is one
+    folder: Traversable | Path | None  # where relative ``extends`` paths resolve
+
+
+def _package_folder() -> Traversable:
+    return resources.files("stickslip").joinpath("scenes")
+
+
+def list_scenes() -> list[tuple[str, str]]:
+    """Names and descriptions of the packaged scenes, sorted by name."""
+    out = []
+    for entry in sorted(_package_folder().iterdir(), key=lambda e: e.name):
+        if entry.name.endswith(".toml"):
+            name = entry.name.removesuffix(".toml")
+            out.append((name, load_scene(name).description))
+    return out
+
+
+def _is_path(ref: str | Path) -> bool:
+    return isinstance(ref, Path) or ref.endswith(".toml") or "/" in ref or "\\" in ref
+
+
+def _packaged(name: str, requested_by: str | None) -> _Source:
+    entry = _package_folder().joinpath(f"{name}.toml")
+    if not entry.is_file():
+        names = [e.name.removesuffix(".toml") for e in _package_folder().iterdir()]
+        close = difflib.get_close_matches(name, names, n=3)
+        hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+        known = "" if close else f" (packaged scenes: {', '.join(sorted(names))})"
+        raise SceneError(requested_by, f"unknown scene '{name}'{hint}{known}")
+    path = Path(str(entry)) if isinstance(entry, Path) else None
+    label = f"{name}.toml"
+    return _Source(label, f"package:{name}", entry.read_text("utf-8"), path, _package_folder())
+
+
+def _file(path: Path, label: str, requested_by: str | None) -> _Source:
+    try:
+        text = path.read_text("utf-8")
+    except FileNotFoundError:
+        raise SceneError(requested_by or label, f"scene file '{path}' does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(label, f"cannot read the scene file: {exc}") from None
+    return _Source(label, f"file:{path.resolve()}", text, path, path.parent)
+
+
+def _resolve(ref: str | Path, parent: _Source | None) -> _Source:
+    by = parent.label if parent is not None else None
+    if not _is_path(ref):
+        return _packaged(str(ref), by)
+    path = Path(ref)
+    if parent is not None and not path.is_absolute():
+        folder = parent.folder
+        if isinstance(folder, Path):
+            return _file(folder / path, str(folder / path), by)
+        if folder is not None:  # a packaged scene extending a packaged file by path
+            return _packaged(path.name.removesuffix(".toml"), by)
+    return _file(path, str(path), by)
+
+
+# -- validation of one file ---------------------------------------------------------------------
+
+
+def _describe(value: object) -> str:
+    kinds = {bool: "boolean", str: "string", int: "integer", float: "number", list: "array"}
+    kind = next((v for k, v in kinds.items() if isinstance(value, k)), type(value).__name__)
+    if isinstance(value, dict):
+        kind = "table"
+    return f"{kind} {value!r}" if not isinstance(value, dict) else kind
+
+
+def _unknown(label: str, key: str, what: str, known: tuple[str, ...]) -> SceneError:
+    close = difflib.get_close_matches(key.split(".")[-1], known, n=3)
+    hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+    return SceneError(label, f"unknown {what}{hint}", key)
+
+
+def _number(label: str, key: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(label, f"expected a number, got {_describe(value)}", key)
+    return float(value)
+
+
+def _check_file(src: _Source, data: dict[str, Any]) -> None:
+    """Structure and types of one file, before merging (so errors name the right file)."""
+    label = src.label
+    for key, value in data.items():
+        if key not in _TOP_KEYS:
+            if isinstance(value, dict):
+                raise _unknown(label, f"[{key}]", f"table [{key}]", _TABLES)
+            raise _unknown(label, key, f"key '{key}'", _TOP_KEYS)
+        if key in _TABLES and not isinstance(value, dict):
+            raise SceneError(label, f"expected a table, got {_describe(value)}", f"[{key}]")
+        if key in ("name", "description", "extends") and not isinstance(value, str):
+            raise SceneError(label, f"expected a string, got {_describe(value)}", key)
+    if "description" in data and "\n" in data["description"]:
+        raise SceneError(label, "must be a single line", "description")
+    if "name" in data and not data["name"].strip():
+        raise SceneError(label, "must not be empty", "name")
+    for key, value in data.get("params", {}).items():
+        path = f"[params].{key}"
+        if key not in _PARAM_KEYS:
+            raise _unknown(label, path, f"parameter '{key}'", _PARAM_KEYS)
+        if not math.isfinite(_number(label, path, value)):
+            raise SceneError(label, f"must be finite, got {value}", path)
+    for key, value in data.get("initial", {}).items():
+        path = f"[initial].{key}"
+        if key not in STATE_NAMES:
+            raise _unknown(label, path, f"state '{key}'", STATE_NAMES)
+        if not math.isfinite(_number(label, path, value)):
+            raise SceneError(label, f"must be finite, got {value}", path)
+    run = data.get("run", {})
+    for key, value in run.items():
+        if key not in _RUN_KEYS:
+            raise _unknown(label, f"[run].{key}", f"key '{key}'", _RUN_KEYS)
+        _check_run_value(label, key, value)
+    if "t_end" in run and "t_span" in run:
+        raise SceneError(label, "give either t_end or t_span, not both", "[run]")
+    for key, value in data.get("outputs", {}).items():
+        path = f"[outputs].{key}"
+        if key not in _OUTPUT_KEYS:
+            raise _unknown(label, path, f"key '{key}'", _OUTPUT_KEYS)
+        if key == "figures":
+            _check_figures(label, value)
+        elif not isinstance(value, bool):
+            raise SceneError(label, f"expected a boolean, got {_describe(value)}", path)
+
+
+def _check_run_value(label: str, key: str, value: object) -> None:
+    path = f"[run].{key}"
+    if key == "method":
+        if not isinstance(value, str):
+            raise SceneError(label, f"expected a string, got {_describe(value)}", path)
+        if value not in METHODS:
+            raise SceneError(
+                label, f"unknown method '{value}' (available: {', '.join(METHODS)})", path
+            )
+    elif key == "t_span":
+        if not (isinstance(value, list) and len(value) == 2):
+            raise SceneError(label, f"expected an array of two numbers, got {value!r}", path)
+        t0, t1 = (_number(label, path, v) for v in value)
+        if not (math.isfinite(t0) and math.isfinite(t1)) or t0 == t1:
+            raise SceneError(label, f"must be two distinct finite times, got {value!r}", path)
+    elif key == "max_steps":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise SceneError(label, f"expected an integer, got {_describe(value)}", path)
+        if value < 1:
+            raise SceneError(label, f"must be at least 1, got {value}", path)
+    elif key == "samples":
+        if value == "steps":
+            return
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise SceneError(
+                label, f'expected an integer or "steps", got {_describe(value)}', path
+            )
+        if value < 2:
+            raise SceneError(label, f"must be at least 2, got {value}", path)
+    else:  # t_end, rtol, atol, max_step: positive numbers (max_step may be inf)
+        v = _number(label, path, value)
+        if not (v > 0 and (math.isfinite(v) or key == "max_step")):
+            raise SceneError(label, f"must be a positive number, got {value!r}", path)
+
+
+def _check_figures(label: str, value: object) -> None:
+    path = "[outputs].figures"
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise SceneError(label, f"expected an array of strings, got {value!r}", path)
+    for kind in value:
+        if kind not in FIGURE_KINDS:
+            raise _unknown(label, path, f"figure kind '{kind}'", FIGURE_KINDS)
+    if len(set(value)) != len(value):
+        raise SceneError(label, f"lists a figure twice: {value!r}", path)
+
+
+# -- merging and building ------------------------------------------------------------------------
+
+
+def _merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    """``top`` over ``base``, table by table; identity keys are never inherited."""
+    out: dict[str, Any] = {k: dict(v) for k, v in base.items() if k in _TABLES}
+    for key, value in top.items():
+        if key not in _TABLES:
+            out[key] = value
+            continue
+        table = out.setdefault(key, {})
+        if key == "run":
+            # t_end and t_span are two spellings of one setting.
+            for a, b in (("t_end", "t_span"), ("t_span", "t_end")):
+                if a in value:
+                    table.pop(b, None)
+        if key == "params":
+            # A shorthand in the extending file overrides the indexed keys it sets.
+            for short in value.keys() & SHORTHANDS.keys():
+                for target in SHORTHANDS[short]:
+                    table.pop(target, None)
+        table.update(value)
+    return out
+
+
+def _read(src: _Source) -> dict[str, Any]:
+    try:
+        data = tomllib.loads(src.text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError(src.label, f"invalid TOML: {exc}") from None
+    _check_file(src, data)
+    return data
+
+
+def _chain(ref: str | Path) -> list[tuple[_Source, dict[str, Any]]]:
+    """The scene and the scenes it extends, the scene first."""
+    chain: list[tuple[_Source, dict[str, Any]]] = []
+    src = _resolve(ref, None)
+    while True:
+        if any(s.identity == src.identity for s, _ in chain):
+            names = " -> ".join(s.label for s, _ in chain) + f" -> {src.label}"
+            raise SceneError(chain[-1][0].label, f"extends cycle: {names}", "extends")
+        data = _read(src)
+        chain.append((src, data))
+        if "extends" not in data:
+            return chain
+        src = _resolve(data["extends"], src)
+
+
+def _build_params(chain: list[tuple[_Source, dict[str, Any]]], merged: dict[str, Any]) -> Params:
+    values = merged.get("params", {})
+    try:
+        return Params(**values)
+    except ParameterError as exc:
+        # Name the file and key that set the offending value (a shorthand counts).
+        bad = exc.field or ""
+        keys = [bad, *(s for s, targets in SHORTHANDS.items() if bad in targets)]
+        for src, data in chain:
+            for key in keys:
+                if key in data.get("params", {}):
+                    raise SceneError(src.label, str(exc), f"[params].{key}") from None
+        raise SceneError(chain[0][0].label, str(exc), "[params]") from None
+
+
+def _build_run(label: str, run: dict[str, Any], required: bool) -> RunOptions | None:
+    if "t_end" in run:
+        t_span = (0.0, float(run["t_end"]))
+    elif "t_span" in run:
+        t_span = (float(run["t_span"][0]), float(run["t_span"][1]))
+    elif required:
+        raise SceneError(label, "the outputs need a solution: give t_end or t_span", "[run]")
+    else:
+        return None
+    options = {**_RUN_DEFAULTS, **{k: v for k, v in run.items() if k not in ("t_end", "t_span")}}
+    samples = options["samples"]
+    return RunOptions(
+        t_span=t_span,
+        method=str(options["method"]),
+        rtol=float(options["rtol"]),
+        atol=float(options["atol"]),
+        max_step=float(options["max_step"]),
+        max_steps=int(options["max_steps"]),
+        samples=None if samples == "steps" else int(samples),
+    )
+
+
+def load_scene(name_or_path: str | Path, *, overrides: Mapping[str, Any] | None = None) -> Scene:
+    """Loads and validates a scene.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A packaged scene's name (``"fig06"``, see :func:`list_scenes`) or the path of a TOML
+        file (a :class:`~pathlib.Path`, or a string ending in ``.toml`` or containing ``/``).
+    overrides : mapping, optional
+        A last layer merged over the scene with the same rules and checks, e.g.
+        ``{"run": {"t_end": 2.0}}`` for a shortened run; its errors name ``<overrides>``.
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    SceneError
+        Unknown scene, unreadable or invalid file; the message names the file and key path.
+    """
+    chain = _chain(name_or_path)
+    layers = [data for _, data in reversed(chain)]
+    if overrides:
+        extra = _Source("<overrides>", "overrides", "", None, None)
+        data = {k: dict(v) if isinstance(v, Mapping) else v for k, v in overrides.items()}
+        _check_file(extra, data)
+        chain.insert(0, (extra, data))
+        layers.append(data)
+    merged: dict[str, Any] = {}
+    for layer in layers:
+        merged = _merge(merged, layer)
+    leaf = next(src for src, _ in chain if src.label != "<overrides>")
+    leaf_data = next(data for src, data in chain if src is leaf)
+    name = leaf_data.get("name") or (
+        leaf.label.removesuffix(".toml") if leaf.path is None else leaf.path.stem
+    )
+    if "description" not in leaf_data:
+        raise SceneError(leaf.label, "missing the one-line description", "description")
+    out_table = merged.get("outputs", {})
+    outputs = Outputs(
+        figures=tuple(out_table.get("figures", ())),
+        data=bool(out_table.get("data", True)),
+        fixed_points=bool(out_table.get("fixed_points", False)),
+    )
+    y0 = np.zeros(len(STATE_NAMES))
+    for key, value in merged.get("initial", {}).items():
+        y0[STATE_NAMES.index(key)] = float(value)
+    y0.setflags(write=False)
+    run = _build_run(leaf.label, merged.get("run", {}), outputs.needs_solution)
+    return Scene(
+        name=str(name),
+        description=str(leaf_data["description"]),
+        params=_build_params(chain, merged),
+        y0=y0,
+        run=run,
+        outputs=outputs,
+        source=leaf.path,
+        texts=tuple((src.label, src.text) for src, _ in chain if src.label != "<overrides>"),
+    )
