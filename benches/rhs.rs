@@ -11,9 +11,9 @@
 //! compile time; the results of `rhs` and `bare` are checked against each other before timing.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, Criterion, Throughput};
 use stickslip::model::{normal_forces, rhs, Forces, Observable, Params, StickSlip, N_STATES};
 use stickslip::ode::System;
 
@@ -102,6 +102,64 @@ fn check_bare(p: &Params, y: &[f64; N_STATES]) {
     }
 }
 
+/// The model's right-hand side with the signature of [`bare`].
+#[inline]
+fn model(p: &Params, y: &[f64; N_STATES], d: &mut [f64; N_STATES]) {
+    rhs(p, y, d);
+}
+
+/// `n` independent evaluations of `f` at `y` (throughput: consecutive calls may overlap).
+#[inline]
+fn at_point<F>(f: F, p: &Params, y: &[f64; N_STATES], n: usize)
+where
+    F: Fn(&Params, &[f64; N_STATES], &mut [f64; N_STATES]),
+{
+    let mut d = [0.0; N_STATES];
+    for _ in 0..n {
+        f(black_box(p), black_box(y), &mut d);
+        black_box(&d);
+    }
+}
+
+/// `n` chained evaluations from `y`: each input is the previous one plus `0 * f` (the 0 hidden
+/// from the compiler), so it waits for the previous output as the stages of a Runge-Kutta step
+/// do. Latency rather than throughput; the 16 multiply-adds per call are included.
+#[inline]
+fn chained<F>(f: F, p: &Params, y: &[f64; N_STATES], n: usize)
+where
+    F: Fn(&Params, &[f64; N_STATES], &mut [f64; N_STATES]),
+{
+    let zero = black_box(0.0);
+    let mut y = *y;
+    let mut d = [0.0; N_STATES];
+    for _ in 0..n {
+        f(black_box(p), &y, &mut d);
+        for (yi, di) in y.iter_mut().zip(&d) {
+            *yi += zero * di;
+        }
+    }
+    black_box(&y);
+}
+
+/// One evaluation of `f` at each of `states`, in order.
+#[inline]
+fn over_states<F>(f: F, p: &Params, states: &[[f64; N_STATES]])
+where
+    F: Fn(&Params, &[f64; N_STATES], &mut [f64; N_STATES]),
+{
+    let mut d = [0.0; N_STATES];
+    for y in black_box(states) {
+        f(black_box(p), y, &mut d);
+        black_box(&d);
+    }
+}
+
+/// Every state at which the default run (rtol 1e-6, atol 1e-9) evaluates the rhs, in order.
+fn default_run_states(p: &Params) -> Vec<[f64; N_STATES]> {
+    let sys = StickSlip::new(*p).expect("valid parameters");
+    recorded_run(&sys, &options(1e-6)).1
+}
+
 fn bench_rhs(c: &mut Criterion) {
     let p = Params::default();
     let stick = y_stick(&p);
@@ -113,71 +171,31 @@ fn bench_rhs(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(3));
     for (name, y) in [("slip", Y_SLIP), ("stick", stick)] {
         g.bench_function(format!("model/{name}"), |b| {
-            let mut d = [0.0; N_STATES];
-            b.iter(|| {
-                rhs(black_box(&p), black_box(&y), &mut d);
-                black_box(&d);
-            })
+            b.iter(|| at_point(model, &p, &y, 1))
         });
         g.bench_function(format!("bare/{name}"), |b| {
-            let mut d = [0.0; N_STATES];
-            b.iter(|| {
-                bare(black_box(&p), black_box(&y), &mut d);
-                black_box(&d);
-            })
+            b.iter(|| at_point(bare, &p, &y, 1))
         });
     }
-    // Latency rather than throughput: each input depends on the previous output (`y += 0 * f`,
-    // the 0 hidden from the compiler), as the stages of a Runge-Kutta step do, so consecutive
-    // evaluations cannot overlap in the CPU. The 16 extra multiply-adds are included.
-    let zero = black_box(0.0);
     g.bench_function("model/slip_chained", |b| {
-        let mut y = Y_SLIP;
-        let mut d = [0.0; N_STATES];
-        b.iter(|| {
-            rhs(black_box(&p), &y, &mut d);
-            for (yi, di) in y.iter_mut().zip(&d) {
-                *yi += zero * di;
-            }
-        });
-        black_box(&y);
+        b.iter(|| chained(model, &p, &Y_SLIP, 1))
     });
     g.bench_function("bare/slip_chained", |b| {
-        let mut y = Y_SLIP;
-        let mut d = [0.0; N_STATES];
-        b.iter(|| {
-            bare(black_box(&p), &y, &mut d);
-            for (yi, di) in y.iter_mut().zip(&d) {
-                *yi += zero * di;
-            }
-        });
-        black_box(&y);
+        b.iter(|| chained(bare, &p, &Y_SLIP, 1))
     });
-    // One iteration = every state at which the default run (rtol 1e-6) evaluates the rhs, once;
-    // criterion reports the rate in elements/s, i.e. 1 / (time per rhs).
-    let sys = StickSlip::new(p).expect("valid parameters");
-    let (_, states) = recorded_run(&sys, &options(1e-6));
+    // One iteration = every state at which the default run evaluates the rhs, once; criterion
+    // reports the rate in elements/s, i.e. 1 / (time per rhs).
+    let states = default_run_states(&p);
     g.throughput(Throughput::Elements(states.len() as u64));
     g.bench_function("model/default_run_states", |b| {
-        let mut d = [0.0; N_STATES];
-        b.iter(|| {
-            for y in black_box(&states) {
-                rhs(black_box(&p), y, &mut d);
-                black_box(&d);
-            }
-        })
+        b.iter(|| over_states(model, &p, &states))
     });
     g.bench_function("bare/default_run_states", |b| {
-        let mut d = [0.0; N_STATES];
-        b.iter(|| {
-            for y in black_box(&states) {
-                bare(black_box(&p), y, &mut d);
-                black_box(&d);
-            }
-        })
+        b.iter(|| over_states(bare, &p, &states))
     });
     g.finish();
 
+    let sys = StickSlip::new(p).expect("valid parameters");
     let mut g = c.benchmark_group("model");
     g.warm_up_time(Duration::from_secs(1));
     g.measurement_time(Duration::from_secs(3));
@@ -198,5 +216,114 @@ fn bench_rhs(c: &mut Criterion) {
     g.finish();
 }
 
+/// Median of `v` (sorted in place).
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
+}
+
+/// Times `a` and `b` in alternating batches (order swapped every round) and returns the median
+/// time per call of each and the median of the per-round ratios `a / b`: robust against the
+/// load of other processes changing during the measurement, which skews criterion's
+/// one-after-the-other estimates on a shared machine.
+fn paired(
+    rounds: usize,
+    calls: usize,
+    mut a: impl FnMut(),
+    mut b: impl FnMut(),
+) -> (f64, f64, f64) {
+    let time = |f: &mut dyn FnMut()| {
+        let t0 = Instant::now();
+        f();
+        t0.elapsed().as_secs_f64() * 1e9 / calls as f64
+    };
+    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..=rounds {
+        let (x, y) = if round % 2 == 0 {
+            let x = time(&mut a);
+            (x, time(&mut b))
+        } else {
+            let y = time(&mut b);
+            (time(&mut a), y)
+        };
+        if round > 0 {
+            ta.push(x);
+            tb.push(y);
+            ratio.push(x / y);
+        }
+    }
+    (median(&mut ta), median(&mut tb), median(&mut ratio))
+}
+
+/// The abstraction's price, `rhs / bare`, measured in interleaved batches (see [`paired`]).
+fn ratio_report() {
+    let p = Params::default();
+    let stick = y_stick(&p);
+    let states = default_run_states(&p);
+    let n = 20_000;
+    let rounds = 101;
+    println!();
+    println!("rhs / bare, interleaved batches ({rounds} rounds; medians; ns per call):");
+    println!(
+        "{:<28} {:>9} {:>9} {:>13}",
+        "input", "rhs [ns]", "bare [ns]", "rhs / bare"
+    );
+    let rows: [(&str, (f64, f64, f64)); 4] = [
+        (
+            "slip state",
+            paired(
+                rounds,
+                n,
+                || at_point(model, &p, &Y_SLIP, n),
+                || at_point(bare, &p, &Y_SLIP, n),
+            ),
+        ),
+        (
+            "stick state",
+            paired(
+                rounds,
+                n,
+                || at_point(model, &p, &stick, n),
+                || at_point(bare, &p, &stick, n),
+            ),
+        ),
+        (
+            "slip state, chained",
+            paired(
+                rounds,
+                n,
+                || chained(model, &p, &Y_SLIP, n),
+                || chained(bare, &p, &Y_SLIP, n),
+            ),
+        ),
+        (
+            "default-run states",
+            paired(
+                rounds,
+                states.len(),
+                || over_states(model, &p, &states),
+                || over_states(bare, &p, &states),
+            ),
+        ),
+    ];
+    for (name, (a, b, r)) in rows {
+        println!("{name:<28} {a:>9.1} {b:>9.1} {r:>13.3}");
+    }
+}
+
 criterion_group!(benches, bench_rhs);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    // `cargo bench` passes `--bench`; `cargo test --benches` does not (criterion's test mode).
+    let bench_mode = std::env::args().any(|a| a == "--bench");
+    if bench_mode && std::env::var_os("STICKSLIP_BENCH_NO_REPORT").is_none() {
+        ratio_report();
+    }
+}

@@ -14,7 +14,7 @@
 //! `stickslip.simulate`).
 //!
 //! After criterion, an overhead report (skipped under `cargo test` and when
-//! `STICKSLIP_BENCH_NO_OVERHEAD` is set) times each run against the same number of rhs
+//! `STICKSLIP_BENCH_NO_REPORT` is set) times each run against the same number of rhs
 //! evaluations at exactly the states the run visited (recorded once), interleaved, medians:
 //! `overhead = (run time - n_rhs * rhs time) / run time` (target <= 30 %).
 
@@ -156,7 +156,8 @@ fn median(v: &mut [f64]) -> f64 {
 fn overhead_report() {
     println!();
     println!("Integrator overhead: (run - n_rhs * rhs) / run, rhs timed at the states the run");
-    println!("visited, the two measurements interleaved; medians.");
+    println!("visited, right after each run; run and ns/rhs are medians over the rounds, the");
+    println!("overhead is the median of the per-round values, ns/step = overhead * run / steps.");
     println!(
         "Throughput: rhs over the recorded states back to back (what a criterion loop measures);"
     );
@@ -182,6 +183,7 @@ fn overhead_report() {
         let mut t_run = Vec::with_capacity(case.reps);
         let mut t_rhs = Vec::with_capacity(case.reps);
         let mut t_chain = Vec::with_capacity(case.reps);
+        let (mut ov_rhs, mut ov_chain) = (Vec::new(), Vec::new());
         let mut d = [0.0; N_STATES];
         let mut y_in = [0.0; N_STATES];
         let zero = black_box(0.0);
@@ -213,13 +215,18 @@ fn overhead_report() {
                 t_run.push(dt_run);
                 t_rhs.push(dt_rhs);
                 t_chain.push(dt_chain);
+                ov_rhs.push((dt_run - dt_rhs) / dt_run);
+                ov_chain.push((dt_run - dt_chain) / dt_run);
             }
         }
         let (run_s, rhs_s) = (median(&mut t_run), median(&mut t_rhs));
         let chain_s = median(&mut t_chain);
+        // Overheads as medians of the per-round values (run and rhs timed back to back), which
+        // a change of the machine's load between rounds does not bias.
+        let (ov_r, ov_c) = (median(&mut ov_rhs), median(&mut ov_chain));
         let n_rhs = sol.stats.n_rhs;
         let steps = sol.stats.n_steps;
-        let per_step = |rhs_total: f64| (run_s - rhs_total) / steps as f64 * 1e9;
+        let per_step = |ov: f64| ov * run_s / steps as f64 * 1e9;
         println!(
             "{:<18} {:>7} {:>6} {:>9.3} | {:>7.1} {:>7.1}% {:>8.0} | {:>7.1} {:>7.1}% {:>8.0}",
             case.name,
@@ -227,11 +234,11 @@ fn overhead_report() {
             steps,
             run_s * 1e3,
             rhs_s / n_rhs as f64 * 1e9,
-            (run_s - rhs_s) / run_s * 100.0,
-            per_step(rhs_s),
+            ov_r * 100.0,
+            per_step(ov_r),
             chain_s / n_rhs as f64 * 1e9,
-            (run_s - chain_s) / run_s * 100.0,
-            per_step(chain_s),
+            ov_c * 100.0,
+            per_step(ov_c),
         );
     }
 }
@@ -243,7 +250,7 @@ fn main() {
     Criterion::default().configure_from_args().final_summary();
     // `cargo bench` passes `--bench`; `cargo test --benches` does not (criterion's test mode).
     let bench_mode = std::env::args().any(|a| a == "--bench");
-    if bench_mode && std::env::var_os("STICKSLIP_BENCH_NO_OVERHEAD").is_none() {
+    if bench_mode && std::env::var_os("STICKSLIP_BENCH_NO_REPORT").is_none() {
         overhead_report();
     }
 }

@@ -67,6 +67,16 @@ pub enum SimulateError {
         /// The name given.
         name: String,
     },
+    /// An event direction other than -1, 0 or +1.
+    #[error("event {index} ('{name}'): direction must be -1, 0 or 1, got {direction}")]
+    EventDirection {
+        /// Position of the event in the list.
+        index: usize,
+        /// Its quantity.
+        name: String,
+        /// The direction given.
+        direction: i32,
+    },
     /// An event level is not finite.
     #[error("event {index} ('{name}'): level must be finite, got {level}")]
     EventLevel {
@@ -97,6 +107,13 @@ pub fn make_events<'a>(
                     index,
                     name: s.name.clone(),
                     level: s.level,
+                });
+            }
+            if !(-1..=1).contains(&s.direction) {
+                return Err(SimulateError::EventDirection {
+                    index,
+                    name: s.name.clone(),
+                    direction: s.direction,
                 });
             }
             let level = s.level;

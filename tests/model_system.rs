@@ -78,13 +78,19 @@ fn check_state_flags_a_zero_length_spring() {
         msg.contains("pendulum 2 spring length l20 + dx2 = 0e0 m"),
         "{msg}"
     );
-    assert!(msg.contains("t = 1.234 s"), "{msg}");
+    assert!(
+        !msg.contains("t ="),
+        "the failure, not the model, states the time: {msg}"
+    );
 
     let mut y = sample_state();
     y[3] = -sys.params.l10 + 3e-7;
     let msg = sys.check_state(2.5, &y).unwrap_err();
     assert!(msg.starts_with("pendulum 1 spring length"), "{msg}");
-    assert!(msg.contains("t = 2.5 s"), "{msg}");
+    assert!(
+        !msg.contains("t ="),
+        "the failure, not the model, states the time: {msg}"
+    );
     // Just above the threshold 1e-6 l10 the state is still admissible.
     y[3] = -sys.params.l10 * (1.0 - 1e-5);
     assert_eq!(sys.check_state(2.5, &y), Ok(()));
@@ -98,7 +104,10 @@ fn check_state_flags_a_bob_on_its_repelling_body() {
     y[3] = sys.params.L1 - sys.params.l10;
     let msg = sys.check_state(0.5, &y).unwrap_err();
     assert!(msg.starts_with("bob 1 reached its repelling body"), "{msg}");
-    assert!(msg.contains("t = 0.5 s"), "{msg}");
+    assert!(
+        !msg.contains("t ="),
+        "the failure, not the model, states the time: {msg}"
+    );
 
     // Without repulsion the same configuration is harmless.
     let sys = StickSlip::new(Params {
@@ -116,7 +125,10 @@ fn check_state_flags_non_finite_components() {
     y[10] = f64::NAN;
     let msg = sys.check_state(7.0, &y).unwrap_err();
     assert!(msg.contains("phi1_dot") && msg.contains("NaN"), "{msg}");
-    assert!(msg.contains("t = 7 s"), "{msg}");
+    assert!(
+        !msg.contains("t ="),
+        "the failure, not the model, states the time: {msg}"
+    );
     y[10] = 0.0;
     y[0] = f64::INFINITY;
     assert!(sys.check_state(7.0, &y).unwrap_err().contains("x1"));

@@ -3,6 +3,7 @@
 from ._core import __version__
 from .errors import (
     EventError,
+    FixedPointError,
     InitialStateError,
     InputError,
     IntegrationError,
@@ -17,6 +18,7 @@ from .errors import (
     TooManyStepsError,
 )
 from .events import QUANTITY_NAMES, Event
+from .fixed_points import FixedPoint, fixed_point_near, fixed_points, format_table, jacobian
 from .params import PARAM_NAMES, SHORTHANDS, Params, param_info
 from .simulate import rhs, simulate, zero_state
 from .solution import STATE_NAMES, Solution, Stats
@@ -31,6 +33,8 @@ __all__ = [
     "STATE_NAMES",
     "Event",
     "EventError",
+    "FixedPoint",
+    "FixedPointError",
     "InitialStateError",
     "InputError",
     "IntegrationError",
@@ -47,6 +51,10 @@ __all__ = [
     "TimeSpanError",
     "TooManyStepsError",
     "__version__",
+    "fixed_point_near",
+    "fixed_points",
+    "format_table",
+    "jacobian",
     "param_info",
     "rhs",
     "simulate",

@@ -62,3 +62,22 @@ def solve(
     stop_on_stiffness: bool = False,
     event_scan: int = 4,
 ) -> dict[str, Any]: ...
+def jacobian(
+    params: npt.NDArray[np.float64], y: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]: ...
+def fixed_points(
+    params: npt.NDArray[np.float64],
+    *,
+    n_angle: int = 512,
+    n_radius: int = 160,
+    x_max: float | None = None,
+    tol: float = 1e-12,
+    max_iter: int = 100,
+) -> list[dict[str, Any]]: ...
+def fixed_point_near(
+    params: npt.NDArray[np.float64],
+    y0: npt.NDArray[np.float64],
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 100,
+) -> dict[str, Any]: ...

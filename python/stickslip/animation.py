@@ -17,12 +17,12 @@ from .solution import Solution
 if TYPE_CHECKING:
     from matplotlib.animation import AbstractMovieWriter
 
-__all__ = ["SystemArtist", "draw_frame", "frame_times", "write_animation"]
+__all__ = ["FORMATS", "SystemArtist", "draw_frame", "frame_times", "write_animation"]
 
 Array = npt.NDArray[np.float64]
 
 #: Suffixes understood by :func:`write_animation` and the writer each one uses.
-FORMATS = {".gif": "Pillow (matplotlib's PillowWriter)", ".mp4": "ffmpeg (imageio-ffmpeg)"}
+FORMATS = {".gif": "Pillow", ".mp4": "H.264 by the ffmpeg of imageio-ffmpeg"}
 _INSTALL = "pip install stickslip[anim]"
 # Trail samples per frame interval: the bobs move fast against 25 fps, and a trail drawn through
 # the frame positions only would be a polygon.
@@ -71,7 +71,7 @@ def _writer_factory(path: Path) -> tuple[Callable[[int], AbstractMovieWriter], s
 
         exe: str = imageio_ffmpeg.get_ffmpeg_exe()
         return (lambda fps: FFMpegWriter(fps=fps, codec="h264")), exe
-    known = ", ".join(f"{s} ({w})" for s, w in FORMATS.items())
+    known = " or ".join(f"{s} ({w})" for s, w in FORMATS.items())
     raise InputError(
         f"unknown animation format '{path.suffix or '(no suffix)'}' of '{path.name}': "
         f"use {known}; MP4 needs `{_INSTALL}`",
@@ -174,7 +174,9 @@ def write_animation(
     fps = _positive_int("fps", fps)
     dpi = _positive_int("dpi", dpi)
     if duration is not None and not (math.isfinite(duration) and duration > 0):
-        raise InputError(f"duration must be a positive number of seconds, got {duration!r}")
+        raise InputError(
+            f"duration must be a positive number of seconds, got {duration!r}", "duration"
+        )
     if not (math.isfinite(trail) and trail >= 0):
         raise InputError(f"trail must be a non-negative number of seconds, got {trail!r}", "trail")
     t0, t1 = _time_range(sol, t_range)

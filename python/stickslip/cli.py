@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -109,9 +110,7 @@ def _parser() -> argparse.ArgumentParser:
         epilog=_EPILOG,
     )
     anim.add_argument("scene", metavar="SCENE_OR_FILE", help="scene name or TOML file")
-    anim.add_argument(
-        "-o", "--output", type=Path, required=True, help="output file, .gif or .mp4"
-    )
+    anim.add_argument("-o", "--output", type=Path, required=True, help="output file, .gif or .mp4")
     anim.add_argument("--fps", type=_positive_int, default=25, help="frames per second (25)")
     anim.add_argument(
         "--duration", type=_positive_float, help="video length [s] (default: the animation's)"
@@ -164,7 +163,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     _writable(args.out)
     start, failures = time.perf_counter(), 0
     if args.all:
-        from tqdm import tqdm
+        from tqdm import tqdm  # type: ignore[import-untyped, unused-ignore]
 
         bar = tqdm(scenes, desc="stickslip run --all", unit="scene", file=sys.stderr)
         for scene in bar:
@@ -285,6 +284,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("stickslip: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # Output piped into a reader that quit (`stickslip scenes | head`): not an error.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

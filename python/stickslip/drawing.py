@@ -4,29 +4,26 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
+from ._geometry import Layout, bob_positions, poses, system_extent
 from ._symbols import hatched_line, spiral, spring_damper
 from .params import Params
-from .solution import STATE_NAMES
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
     from matplotlib.axes import Axes
-    from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, Patch, Rectangle
+    from matplotlib.patches import Patch
     from matplotlib.text import Text
 
 __all__ = ["Layout", "SystemArtist", "bob_positions", "draw_frame", "system_extent"]
 
 Array = npt.NDArray[np.float64]
 _P = TypeVar("_P", bound="Patch")
-_IX = {name: i for i, name in enumerate(STATE_NAMES)}
 
 _INK = "#222222"
 _BLOCK = "#d9d9d9"
@@ -36,83 +33,10 @@ _SOURCE = "#7b5ea7"
 _BOBS = ("#c0392b", "#1e8c6e")
 
 
-@dataclass(frozen=True)
-class Layout:
-    """Drawing sizes [m]: the model has no block or belt size, so they are scaled to the pressing
-    bodies' arms ``u = min(l_ix, l_iy)`` (blocks fit between the arms) and the pendulum lengths.
-    """
-
-    unit: float
-    block_w: float
-    block_h: float
-    roller_r: float
-    belt_t: float
-    tick: float
-    bob_r: tuple[float, float]
-    source_r: tuple[float, float]
-
-    @classmethod
-    def of(cls, params: Params) -> Layout:
-        """The layout of ``params``."""
-        u = min(params.l1x, params.l1y, params.l2x, params.l2y)
-        # Bob radius grows as the cube root of the mass (0.4 kg, the paper's value, is nominal).
-        bob = [
-            0.07 * l0 * min(max((m / 0.4) ** (1 / 3), 0.6), 1.5)
-            for l0, m in ((params.l10, params.m1), (params.l20, params.m2))
-        ]
-        src = (0.055 * params.l10, 0.055 * params.l20)
-        return cls(u, 0.72 * u, 0.48 * u, 0.05 * u, 0.12 * u, 0.2 * u, (bob[0], bob[1]), src)
-
-
 def _add(ax: Axes, patch: _P) -> _P:
     """``ax.add_patch`` keeping the patch's type (matplotlib types the result as ``Patch``)."""
-    _add(ax, patch)
+    ax.add_patch(patch)
     return patch
-
-
-def _rot(v: Array, angle: float) -> Array:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
-
-
-def bob_positions(params: Params, y: npt.ArrayLike) -> Array:
-    """Positions [m] of the bobs in the drawing (oscillator 2 shifted by ``L``): shape ``(2, 2)``
-    (rows ``m_1``, ``m_2``; columns x, y) for a state of shape ``(16,)``, ``(2, 2, n)`` for
-    states of shape ``(16, n)``."""
-    ys = np.asarray(y, dtype=float)
-    out = []
-    for n, origin, l0 in (("1", 0.0, params.l10), ("2", params.L, params.l20)):
-        length = l0 + ys[_IX["dx" + n]]
-        phi = ys[_IX["phi" + n]]
-        xb = origin + ys[_IX["x" + n]] + length * np.sin(phi)
-        out.append(np.stack((xb, -length * np.cos(phi))))
-    pos: Array = np.stack(out)
-    return pos
-
-
-def system_extent(
-    params: Params, points: npt.ArrayLike | None = None
-) -> tuple[float, float, float, float]:
-    """Axes limits ``(x0, x1, y0, y1)`` [m] that show the whole mechanism, both pendulums at rest
-    length in any direction, and every point of ``points`` (shape ``(n, 2)``, e.g. the bobs'
-    positions over a run) with a bob's radius around it."""
-    lay = Layout.of(params)
-    u = lay.unit
-    xs = [-params.l1x - 0.16 * u, params.L + params.l2x + 0.16 * u]
-    ys = [max(params.l1y, params.l2y) + 0.3 * u]
-    for x0, l0, depth in ((0.0, params.l10, params.L1), (params.L, params.l20, params.L2)):
-        reach = 1.15 * l0
-        xs += [x0 - reach, x0 + reach]
-        ys += [reach, -reach, -depth - 0.12 * u]
-    if points is not None:
-        pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        pts = pts[np.all(np.isfinite(pts), axis=1)]
-        if pts.size:
-            r = max(lay.bob_r)
-            xs += [float(pts[:, 0].min()) - r, float(pts[:, 0].max()) + r]
-            ys += [float(pts[:, 1].min()) - r, float(pts[:, 1].max()) + r]
-    pad = 0.05 * u
-    return min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
 
 
 class SystemArtist:
@@ -162,172 +86,136 @@ class SystemArtist:
         trail_points: int = 100,
         time_digits: int = 2,
     ) -> None:
-        from matplotlib.collections import LineCollection
-        from matplotlib.patches import Circle, Polygon, Rectangle
-
         self.ax = ax
         self.params = params
-        self.layout = lay = Layout.of(params)
+        self.layout = Layout.of(params)
         self.trail_points = max(int(trail_points), 2)
         self.time_digits = int(time_digits)
         x0, x1, y0, y1 = extent if extent is not None else system_extent(params)
-        u, p = lay.unit, params
-        self._origins = (0.0, p.L)
-        self._mirror = (1.0, -1.0)
-        self._lx = (p.l1x, p.l2x)
-        self._ly = (p.l1y, p.l2y)
-        self._l0 = (p.l10, p.l20)
-        self._pivots = tuple(
-            np.array([o - s * lx, ly])
-            for o, s, lx, ly in zip(self._origins, self._mirror, self._lx, self._ly, strict=True)
-        )
-        static: list[Artist] = []
-
-        # The belt: a band between two rollers; its dashes and the rollers' spokes move.
-        top = -lay.block_h / 2
-        self._belt_y = top - lay.belt_t / 2
-        self._belt_x = (x0 + lay.belt_t, x1 - lay.belt_t)
-        static.append(
-            _add(
-                ax,
-                Rectangle(
-                    (self._belt_x[0], top - lay.belt_t),
-                    self._belt_x[1] - self._belt_x[0],
-                    lay.belt_t,
-                    facecolor=_BELT,
-                    edgecolor=_INK,
-                    lw=0.8,
-                    zorder=1,
-                ),
-            )
-        )
-        for xr in self._belt_x:
-            static.append(
-                _add(
-                    ax,
-                    Circle((xr, self._belt_y), lay.belt_t / 2, fc="#9a9a9a", ec=_INK, zorder=1.2),
-                )
-            )
-        self._n_ticks = int((self._belt_x[1] - self._belt_x[0]) / lay.tick) + 2
-        (self._ticks,) = ax.plot([], [], color="#e6e6e6", lw=1.2, zorder=1.5)
-        (self._spokes,) = ax.plot([], [], color=_INK, lw=0.8, zorder=1.5)
-        if p.v_dr != 0.0:
-            # The belt's velocity: an arrow under the belt, midway between the oscillators.
-            sgn = math.copysign(1.0, p.v_dr)
-            ya = top - lay.belt_t - 0.14 * u
-            xa = p.L / 2 - sgn * 0.3 * u
-            static.append(
-                ax.annotate(
-                    "",
-                    xy=(xa + sgn * 0.6 * u, ya),
-                    xytext=(xa, ya),
-                    arrowprops={"arrowstyle": "->", "color": _INK, "lw": 0.9},
-                    zorder=7,
-                )
-            )
-            static.append(
-                ax.text(
-                    p.L / 2,
-                    ya - 0.06 * u,
-                    rf"$v_{{dr}} = {p.v_dr:g}$ m/s",
-                    ha="center",
-                    va="top",
-                    fontsize=8,
-                    zorder=7,
-                )
-            )
-
-        # Fixed parts: the pressing bodies' supports and the repelling bodies with their bases.
-        for pivot in self._pivots:
-            h, w = 0.16 * u, 0.09 * u
-            tri = [(pivot[0], pivot[1]), (pivot[0] - w, pivot[1] + h), (pivot[0] + w, pivot[1] + h)]
-            static.append(
-                _add(ax, Polygon(tri, closed=True, fc="white", ec=_INK, lw=0.8, zorder=2))
-            )
-            hatch = hatched_line(pivot[0] - 1.5 * w, pivot[0] + 1.5 * w, pivot[1] + h, 0.05 * u)
-            static += ax.plot(hatch[:, 0], hatch[:, 1], color=_INK, lw=0.8, zorder=2)
-        for o, depth, r in zip(self._origins, (p.L1, p.L2), lay.source_r, strict=True):
-            base = hatched_line(o - 2 * r, o + 2 * r, -depth - 1.6 * r, 0.6 * r, up=False)
-            static += ax.plot(base[:, 0], base[:, 1], color=_INK, lw=0.8, zorder=2)
-            static += ax.plot([o, o], [-depth, -depth - 1.6 * r], color=_INK, lw=1.0, zorder=2)
-            static.append(_add(ax, Circle((o, -depth), r, fc=_SOURCE, ec=_INK, zorder=2.2)))
-
-        # Moving parts.
-        self._trails: list[LineCollection] = []
-        for color in _BOBS:
-            lc = LineCollection([], colors=color, linewidths=1.4, zorder=2.5, capstyle="round")
-            ax.add_collection(lc)
-            self._trails.append(lc)
-        self._blocks: list[Rectangle] = []
-        self._block_labels: list[Text] = []
-        self._bodies: list[Line2D] = []
-        self._spirals: list[Line2D] = []
-        self._hor: list[Line2D] = []
-        self._ver: list[Line2D] = []
-        self._rollers: list[Circle] = []
-        self._pendulums: list[Line2D] = []
-        self._bobs: list[Circle] = []
-        self._bob_labels: list[Text] = []
-        for i in range(2):
-            self._blocks.append(
-                _add(
-                    ax,
-                    Rectangle(
-                        (0, 0), lay.block_w, lay.block_h, fc=_BLOCK, ec=_INK, lw=1.0, zorder=3.5
-                    ),
-                )
-            )
-            self._block_labels.append(
-                ax.text(0, 0, f"$M_{i + 1}$", ha="center", va="center", fontsize=9, zorder=7)
-            )
-            self._hor += ax.plot([], [], color=_INK, lw=0.9, zorder=3)
-            self._ver += ax.plot([], [], color=_INK, lw=0.9, zorder=3)
-            self._rollers.append(
-                _add(ax, Circle((0, 0), lay.roller_r, fc="white", ec=_INK, lw=0.8, zorder=4))
-            )
-            self._spirals += ax.plot([], [], color=_INK, lw=0.8, zorder=4.2)
-            self._bodies += ax.plot(
-                [], [], color=_BODY, lw=5, solid_capstyle="round", solid_joinstyle="round", zorder=4
-            )
-            pivot = self._pivots[i]
-            static += ax.plot(*pivot, "o", ms=4, mfc="white", mec=_INK, mew=0.8, zorder=4.5)
-            static.append(
-                ax.text(
-                    pivot[0] + (0.14 if i == 0 else -0.14) * u,
-                    pivot[1] - 0.12 * u,
-                    f"$B_{i + 1}$",
-                    ha="left" if i == 0 else "right",
-                    va="top",
-                    fontsize=9,
-                    color=_BODY,
-                    zorder=7,
-                )
-            )
-            self._pendulums += ax.plot([], [], color=_INK, lw=0.9, zorder=5)
-            self._bobs.append(
-                _add(ax, Circle((0, 0), lay.bob_r[i], fc=_BOBS[i], ec=_INK, lw=0.8, zorder=6))
-            )
-            self._bob_labels.append(
-                ax.text(0, 0, f"$m_{i + 1}$", ha="center", va="center", fontsize=9, zorder=7)
-            )
-        (self._coupling,) = ax.plot([], [], color=_INK, lw=0.9, zorder=3)
-        (self._pins,) = ax.plot([], [], "o", ms=3, color=_INK, zorder=5.5)
-        self._time = ax.text(
-            0.5, 0.98, "", transform=ax.transAxes, va="top", ha="center", fontsize=9, zorder=8
-        )
-
+        static = [*self._make_belt(x0, x1), *self._make_fixed()]
+        self.dynamic: list[Artist] = self._make_moving()
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
         ax.set_axis_off()
-        self.dynamic: list[Artist] = [
+        #: Every artist of the sketch, the fixed ones first.
+        self.artists: list[Artist] = [*static, *self.dynamic]
+
+    # -- creation -------------------------------------------------------------------------------
+    def _make_belt(self, x0: float, x1: float) -> list[Artist]:
+        """The belt, a band between two rollers; its dashes and the rollers' spokes move."""
+        from matplotlib.patches import Circle, Rectangle
+
+        ax, lay, v = self.ax, self.layout, self.params.v_dr
+        top = -lay.block_h / 2
+        self._belt_y = top - lay.belt_t / 2
+        self._belt_x = xa, xb = (x0 + lay.belt_t, x1 - lay.belt_t)
+        band = Rectangle((xa, top - lay.belt_t), xb - xa, lay.belt_t, fc=_BELT, ec=_INK, lw=0.8)
+        fixed: list[Artist] = [_add(ax, band)]
+        for x in self._belt_x:
+            roller = Circle((x, self._belt_y), lay.belt_t / 2, fc="#9a9a9a", ec=_INK, zorder=1.2)
+            fixed.append(_add(ax, roller))
+        self._n_ticks = int((xb - xa) / lay.tick) + 2
+        (self._ticks,) = ax.plot([], [], color="#e6e6e6", lw=1.2, zorder=1.5)
+        (self._spokes,) = ax.plot([], [], color=_INK, lw=0.8, zorder=1.5)
+        if v != 0.0:
+            # The belt's velocity: an arrow under the belt, midway between the oscillators.
+            sgn, u, mid = math.copysign(1.0, v), lay.unit, self.params.L / 2
+            ya = top - lay.belt_t - 0.14 * u
+            arrow = {"arrowstyle": "->", "color": _INK, "lw": 0.9}
+            xy, xytext = (mid + sgn * 0.3 * u, ya), (mid - sgn * 0.3 * u, ya)
+            fixed.append(ax.annotate("", xy=xy, xytext=xytext, arrowprops=arrow, zorder=7))
+            label = rf"$v_{{dr}} = {v:g}$ m/s"
+            fixed.append(ax.text(mid, ya - 0.06 * u, label, ha="center", va="top", fontsize=8))
+        return fixed
+
+    def _make_fixed(self) -> list[Artist]:
+        """Supports of the pressing bodies, their pivots and labels; the repelling bodies."""
+        from matplotlib.patches import Circle, Polygon
+
+        ax, lay, p = self.ax, self.layout, self.params
+        u = lay.unit
+        fixed: list[Artist] = []
+        for i in range(2):
+            (px, py), h, w = lay.pivot(i), 0.16 * u, 0.09 * u
+            tri = Polygon(
+                [(px, py), (px - w, py + h), (px + w, py + h)], fc="white", ec=_INK, lw=0.8
+            )
+            fixed.append(_add(ax, tri))
+            hatch = hatched_line(px - 1.5 * w, px + 1.5 * w, py + h, 0.05 * u)
+            fixed += ax.plot(hatch[:, 0], hatch[:, 1], color=_INK, lw=0.8, zorder=2)
+            fixed += ax.plot(px, py, "o", ms=4, mfc="white", mec=_INK, mew=0.8, zorder=4.5)
+            s = lay.mirror[i]
+            fixed.append(
+                ax.text(
+                    px + s * 0.14 * u,
+                    py - 0.12 * u,
+                    f"$B_{i + 1}$",
+                    ha="left" if s > 0 else "right",
+                    va="top",
+                    fontsize=9,
+                    color=_BODY,
+                )
+            )
+            # The repelling body at (0, -L_i) of the oscillator's frame, on a fixed post.
+            o, depth, r = lay.origin[i], (p.L1, p.L2)[i], lay.source_r[i]
+            base = hatched_line(o - 2 * r, o + 2 * r, -depth - 1.6 * r, 0.6 * r, up=False)
+            fixed += ax.plot(base[:, 0], base[:, 1], color=_INK, lw=0.8, zorder=2)
+            fixed += ax.plot([o, o], [-depth, -depth - 1.6 * r], color=_INK, lw=1.0, zorder=2)
+            fixed.append(_add(ax, Circle((o, -depth), r, fc=_SOURCE, ec=_INK, zorder=2.2)))
+        return fixed
+
+    def _make_moving(self) -> list[Artist]:
+        """The moving artists, empty until :meth:`update` places them."""
+        from matplotlib.collections import LineCollection
+        from matplotlib.patches import Circle, Rectangle
+
+        ax, lay = self.ax, self.layout
+
+        def line(**kw: Any) -> Line2D:
+            (artist,) = ax.plot([], [], **{"color": _INK, "lw": 0.9, **kw})
+            return artist
+
+        def text(label: str) -> Text:
+            return ax.text(0, 0, label, ha="center", va="center", fontsize=9, zorder=7)
+
+        self._trails = [
+            LineCollection([], colors=c, linewidths=1.4, zorder=2.5, capstyle="round")
+            for c in _BOBS
+        ]
+        for lc in self._trails:
+            ax.add_collection(lc)
+        self._blocks = [
+            _add(ax, Rectangle((0, 0), lay.block_w, lay.block_h, fc=_BLOCK, ec=_INK, zorder=3.5))
+            for _ in _BOBS
+        ]
+        self._block_labels = [text("$M_1$"), text("$M_2$")]
+        self._horizontal = [line(zorder=3), line(zorder=3)]
+        self._vertical = [line(zorder=3), line(zorder=3)]
+        roller = {"fc": "white", "ec": _INK, "lw": 0.8, "zorder": 4}
+        self._rollers = [_add(ax, Circle((0, 0), lay.roller_r, **roller)) for _ in _BOBS]
+        self._spirals = [line(lw=0.8, zorder=4.2), line(lw=0.8, zorder=4.2)]
+        body = {"color": _BODY, "lw": 5, "solid_capstyle": "round", "zorder": 4}
+        self._bodies = [line(**body), line(**body)]
+        self._coupling = line(zorder=3)
+        self._pendulums = [line(zorder=5), line(zorder=5)]
+        self._pins = line(marker="o", ms=3, ls="none", zorder=5.5)
+        self._bobs = [
+            _add(ax, Circle((0, 0), r, fc=c, ec=_INK, lw=0.8, zorder=6))
+            for r, c in zip(lay.bob_r, _BOBS, strict=True)
+        ]
+        self._bob_labels = [text("$m_1$"), text("$m_2$")]
+        self._time = ax.text(
+            0.5, 0.98, "", transform=ax.transAxes, va="top", ha="center", fontsize=9, zorder=8
+        )
+        return [
             self._ticks,
             self._spokes,
             *self._trails,
             *self._blocks,
             *self._block_labels,
-            *self._hor,
-            *self._ver,
+            *self._horizontal,
+            *self._vertical,
             *self._rollers,
             *self._spirals,
             *self._bodies,
@@ -338,9 +226,8 @@ class SystemArtist:
             *self._bob_labels,
             self._time,
         ]
-        #: Every artist of the sketch, fixed ones first.
-        self.artists: list[Artist] = [*static, *self.dynamic]
 
+    # -- update ---------------------------------------------------------------------------------
     def update(
         self, y: npt.ArrayLike, t: float, trails: tuple[Array, Array] | None = None
     ) -> list[Artist]:
@@ -349,49 +236,36 @@ class SystemArtist:
         ``trails`` are the bobs' past positions, each of shape ``(n, 2)``, oldest first; they are
         drawn fading over :attr:`trail_points` points. Returns the artists that changed.
         """
-        ys = np.asarray(y, dtype=float)
-        lay, p = self.layout, self.params
-        bobs = bob_positions(p, ys)
-        block_x = [o + ys[_IX[f"x{i + 1}"]] for i, o in enumerate(self._origins)]
-        half_w, half_h = lay.block_w / 2, lay.block_h / 2
-        pins = []
-        for i in range(2):
-            s, xb = self._mirror[i], block_x[i]
-            theta = float(ys[_IX[f"theta{i + 1}"]])
-            turn = -s * theta  # counter-clockwise rotation of the body in the drawing
-            pivot = self._pivots[i]
-            down = pivot + _rot(np.array([0.0, -self._ly[i]]), turn)
-            side = pivot + _rot(np.array([s * self._lx[i], 0.0]), turn)
-            self._bodies[i].set_data([down[0], pivot[0], side[0]], [down[1], pivot[1], side[1]])
-            self._spirals[i].set_data(*spiral(pivot, 0.03 * lay.unit, 0.09 * lay.unit, 1.5, turn).T)
-            face = np.array([xb - s * half_w, down[1]])
-            self._hor[i].set_data(
-                *spring_damper(down, face, self._lx[i] - half_w, 0.09 * lay.unit, 4).T
-            )
-            roller = np.array([side[0], half_h + lay.roller_r])
-            self._rollers[i].set_center((float(roller[0]), float(roller[1])))
-            roller_top = roller + np.array([0.0, lay.roller_r])
-            rest_v = self._ly[i] - half_h - 2 * lay.roller_r
-            self._ver[i].set_data(*spring_damper(side, roller_top, rest_v, 0.09 * lay.unit, 4).T)
+        lay = self.layout
+        u, half_w, half_h = lay.unit, lay.block_w / 2, lay.block_h / 2
+        both = poses(lay, y)
+        for i, pose in enumerate(both):
+            pivot = lay.pivot(i)
+            arm = np.stack((pose.down, pivot, pose.side))
+            self._bodies[i].set_data(arm[:, 0], arm[:, 1])
+            self._spirals[i].set_data(*spiral(pivot, 0.03 * u, 0.09 * u, 1.5, pose.turn).T)
+            rest = lay.rest_horizontal(i)
+            self._horizontal[i].set_data(*spring_damper(pose.down, pose.face, rest, 0.09 * u, 4).T)
+            roller_top = pose.roller + np.array([0.0, lay.roller_r])
+            rest = lay.rest_vertical(i)
+            self._vertical[i].set_data(*spring_damper(pose.side, roller_top, rest, 0.09 * u, 4).T)
+            self._rollers[i].set_center((float(pose.roller[0]), float(pose.roller[1])))
+            xb = float(pose.pin[0])
             self._blocks[i].set_xy((xb - half_w, -half_h))
             self._block_labels[i].set_position((xb - 0.5 * half_w, 0.5 * half_h))
-            pin = np.array([xb, 0.0])
-            pins.append(pin)
-            bob = bobs[i]
-            self._pendulums[i].set_data(
-                *spring_damper(pin, bob, self._l0[i], 0.08 * self._l0[i], 6).T
-            )
-            self._bobs[i].set_center((float(bob[0]), float(bob[1])))
+            l0 = lay.l0[i]
+            self._pendulums[i].set_data(*spring_damper(pose.pin, pose.bob, l0, 0.08 * l0, 6).T)
+            self._bobs[i].set_center((float(pose.bob[0]), float(pose.bob[1])))
             # The label sits beyond the bob on the pendulum's line, clear of the spring.
-            radial = bob - pin
+            radial = pose.bob - pose.pin
             radial /= max(math.hypot(float(radial[0]), float(radial[1])), 1e-12)
-            label = bob + 2.2 * lay.bob_r[i] * radial
+            label = pose.bob + 2.2 * lay.bob_r[i] * radial
             self._bob_labels[i].set_position((float(label[0]), float(label[1])))
             self._set_trail(i, None if trails is None else trails[i])
-        left = np.array([block_x[0] + half_w, 0.0])
-        right = np.array([block_x[1] - half_w, 0.0])
-        self._coupling.set_data(*spring_damper(left, right, p.L - lay.block_w, 0.1 * lay.unit).T)
-        self._pins.set_data([q[0] for q in pins], [q[1] for q in pins])
+        left = both[0].pin + np.array([half_w, 0.0])
+        right = both[1].pin - np.array([half_w, 0.0])
+        self._coupling.set_data(*spring_damper(left, right, lay.rest_coupling(), 0.1 * u).T)
+        self._pins.set_data([both[0].pin[0], both[1].pin[0]], [0.0, 0.0])
         self._move_belt(t)
         self._time.set_text(f"t = {t:.{self.time_digits}f} s")
         return self.dynamic

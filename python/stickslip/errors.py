@@ -9,6 +9,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "EventError",
+    "FixedPointError",
     "InitialStateError",
     "InputError",
     "IntegrationError",
@@ -36,10 +37,6 @@ class InputError(StickslipError, ValueError):
         super().__init__(message)
         #: Name of the offending field (parameter, option or argument), when there is one.
         self.field = field
-
-    def __reduce__(self) -> tuple[Any, ...]:
-        # The default (type, args) would drop ``field``: ``args`` holds the message only.
-        return (type(self), (str(self), self.field))
 
 
 class ParameterError(InputError):
@@ -101,6 +98,10 @@ class NonFiniteError(IntegrationError):
 class SingularConfigurationError(IntegrationError):
     """The state reached a singular configuration (a pendulum spring of zero length, a bob on its
     repelling body)."""
+
+
+class FixedPointError(StickslipError, RuntimeError):
+    """Newton did not converge to an equilibrium, or its eigenvalues could not be computed."""
 
 
 class InternalError(StickslipError, RuntimeError):

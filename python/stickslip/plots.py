@@ -243,7 +243,7 @@ def running_correlation(t: Array, a: Array, b: Array, window: float) -> tuple[Ar
     n = t.size
     grid = np.linspace(t[0], t[-1], n)
     a, b = np.interp(grid, t, a), np.interp(grid, t, b)
-    w = int(round(window / (grid[1] - grid[0]))) if n > 1 else 0
+    w = round(window / (grid[1] - grid[0])) if n > 1 else 0
     r = np.full(n, np.nan)
     if w < 2 or w > n:
         return grid, r
@@ -306,7 +306,7 @@ def plot_sync(
     refs = [ax.axhline(v, color="0.6", lw=0.5, ls="--") for v in (-1.0, 1.0)]
     ax.set_ylim(-1.1, 1.1)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel(rf"corr($\varphi_1, \varphi_2$) over {window:.3g} s")
+    ax.set_ylabel(rf"corr($\varphi_1, \varphi_2$) [-], {window:.3g} s window")
     ax.text(0.01, 0.97, "in phase", transform=ax.transAxes, va="top", fontsize="small")
     ax.text(0.01, 0.03, "anti-phase", transform=ax.transAxes, va="bottom", fontsize="small")
     return [line, *refs]
@@ -386,7 +386,9 @@ def plot_configuration(
         artists += ax.plot(*_zigzag(tip, np.array([bx, half_h])), color="0.3", lw=0.8)
         # Repelling body under the belt at (0, -L_i) of this oscillator's frame (Eq. (5)).
         rep = (off, -p[f"L{i}"])
-        artists.append(ax.add_patch(Rectangle((rep[0] - 0.06, rep[1] - 0.06), 0.12, 0.06, fc="0.2")))
+        artists.append(
+            ax.add_patch(Rectangle((rep[0] - 0.06, rep[1] - 0.06), 0.12, 0.06, fc="0.2"))
+        )
         # Pendulum: pivot at the block, bob at distance l_i0 + dx_i, phi_i = 0 hanging.
         length = p[f"l{i}0"] + dx
         bob = np.array([bx + length * np.sin(phi), -length * np.cos(phi)])

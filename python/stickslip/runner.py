@@ -11,6 +11,7 @@ as ``<name>.json`` for reading by eye. Fixed-point scenes add ``fp_y`` (k, 16),
 
 from __future__ import annotations
 
+import importlib
 import json
 import time
 from collections.abc import Callable
@@ -50,13 +51,13 @@ class SceneResult:
 
 
 def _fixed_points_module() -> Any:
+    """``stickslip.fixed_points``, imported on first use (written alongside this module)."""
     try:
-        from . import fixed_points
+        return importlib.import_module("stickslip.fixed_points")
     except ImportError as exc:
         raise FeatureMissingError(
             f"fixed points are not available in this build (stickslip.fixed_points: {exc})"
         ) from None
-    return fixed_points
 
 
 def planned_files(scene: Scene, out: Path, fmt: str = "png", *, data: bool = True) -> list[Path]:

@@ -281,7 +281,7 @@ def _file(path: Path, label: str, requested_by: str | None) -> _Source:
     try:
         text = path.read_text("utf-8")
     except FileNotFoundError:
-        raise SceneError(requested_by or label, f"scene file '{path}' does not exist") from None
+        raise SceneError(requested_by, f"scene file '{path}' does not exist") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SceneError(label, f"cannot read the scene file: {exc}") from None
     return _Source(label, f"file:{path.resolve()}", text, path, path.parent)
@@ -312,9 +312,13 @@ def _describe(value: object) -> str:
     return f"{kind} {value!r}" if not isinstance(value, dict) else kind
 
 
-def _unknown(label: str, key: str, what: str, known: tuple[str, ...]) -> SceneError:
-    close = difflib.get_close_matches(key.split(".")[-1], known, n=3)
+def _unknown(
+    label: str, key: str, word: str, what: str, known: tuple[str, ...], listed: bool = False
+) -> SceneError:
+    close = difflib.get_close_matches(word, known, n=3)
     hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+    if listed and not close:
+        hint = f" (expected one of {', '.join(known)})"
     return SceneError(label, f"unknown {what}{hint}", key)
 
 
@@ -330,8 +334,8 @@ def _check_file(src: _Source, data: dict[str, Any]) -> None:
     for key, value in data.items():
         if key not in _TOP_KEYS:
             if isinstance(value, dict):
-                raise _unknown(label, f"[{key}]", f"table [{key}]", _TABLES)
-            raise _unknown(label, key, f"key '{key}'", _TOP_KEYS)
+                raise _unknown(label, f"[{key}]", key, f"table [{key}]", _TABLES, True)
+            raise _unknown(label, key, key, f"key '{key}'", _TOP_KEYS, True)
         if key in _TABLES and not isinstance(value, dict):
             raise SceneError(label, f"expected a table, got {_describe(value)}", f"[{key}]")
         if key in ("name", "description", "extends") and not isinstance(value, str):
@@ -343,26 +347,26 @@ def _check_file(src: _Source, data: dict[str, Any]) -> None:
     for key, value in data.get("params", {}).items():
         path = f"[params].{key}"
         if key not in _PARAM_KEYS:
-            raise _unknown(label, path, f"parameter '{key}'", _PARAM_KEYS)
+            raise _unknown(label, path, key, f"parameter '{key}'", _PARAM_KEYS)
         if not math.isfinite(_number(label, path, value)):
             raise SceneError(label, f"must be finite, got {value}", path)
     for key, value in data.get("initial", {}).items():
         path = f"[initial].{key}"
         if key not in STATE_NAMES:
-            raise _unknown(label, path, f"state '{key}'", STATE_NAMES)
+            raise _unknown(label, path, key, f"state '{key}'", STATE_NAMES)
         if not math.isfinite(_number(label, path, value)):
             raise SceneError(label, f"must be finite, got {value}", path)
     run = data.get("run", {})
     for key, value in run.items():
         if key not in _RUN_KEYS:
-            raise _unknown(label, f"[run].{key}", f"key '{key}'", _RUN_KEYS)
+            raise _unknown(label, f"[run].{key}", key, f"key '{key}'", _RUN_KEYS, True)
         _check_run_value(label, key, value)
     if "t_end" in run and "t_span" in run:
         raise SceneError(label, "give either t_end or t_span, not both", "[run]")
     for key, value in data.get("outputs", {}).items():
         path = f"[outputs].{key}"
         if key not in _OUTPUT_KEYS:
-            raise _unknown(label, path, f"key '{key}'", _OUTPUT_KEYS)
+            raise _unknown(label, path, key, f"key '{key}'", _OUTPUT_KEYS, True)
         if key == "figures":
             _check_figures(label, value)
         elif not isinstance(value, bool):
@@ -393,9 +397,7 @@ def _check_run_value(label: str, key: str, value: object) -> None:
         if value == "steps":
             return
         if isinstance(value, bool) or not isinstance(value, int):
-            raise SceneError(
-                label, f'expected an integer or "steps", got {_describe(value)}', path
-            )
+            raise SceneError(label, f'expected an integer or "steps", got {_describe(value)}', path)
         if value < 2:
             raise SceneError(label, f"must be at least 2, got {value}", path)
     else:  # t_end, rtol, atol, max_step: positive numbers (max_step may be inf)
@@ -410,7 +412,7 @@ def _check_figures(label: str, value: object) -> None:
         raise SceneError(label, f"expected an array of strings, got {value!r}", path)
     for kind in value:
         if kind not in FIGURE_KINDS:
-            raise _unknown(label, path, f"figure kind '{kind}'", FIGURE_KINDS)
+            raise _unknown(label, path, kind, f"figure kind '{kind}'", FIGURE_KINDS, True)
     if len(set(value)) != len(value):
         raise SceneError(label, f"lists a figure twice: {value!r}", path)
 
@@ -455,8 +457,8 @@ def _chain(ref: str | Path) -> list[tuple[_Source, dict[str, Any]]]:
     src = _resolve(ref, None)
     while True:
         if any(s.identity == src.identity for s, _ in chain):
-            names = " -> ".join(s.label for s, _ in chain) + f" -> {src.label}"
-            raise SceneError(chain[-1][0].label, f"extends cycle: {names}", "extends")
+            names = " -> ".join(Path(s.label).name for s, _ in [*chain, (src, None)])
+            raise SceneError(chain[-1][0].label, f"cycle: {names}", "extends")
         data = _read(src)
         chain.append((src, data))
         if "extends" not in data:

@@ -41,6 +41,10 @@ _FAILURES: dict[str, type[IntegrationError]] = {
 _U64_MAX = 2**64 - 1
 
 
+#: Smallest relative tolerance accepted: 10 units of double rounding.
+_RTOL_FLOOR = 10 * float(np.finfo(float).eps)
+
+
 def zero_state() -> npt.NDArray[np.float64]:
     """The paper's initial condition: every state component zero, shape ``(16,)``."""
     return np.zeros(len(STATE_NAMES))
@@ -84,6 +88,12 @@ def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
         )
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise OptionError(f"{name} must be positive and finite, got {value!r}", name)
+    if name == "rtol" and np.any(arr < _RTOL_FLOOR):
+        # Below a few rounding units the error test compares noise with noise and the run ends
+        # in a step-size underflow; say so up front.
+        raise OptionError(
+            f"rtol must be at least {_RTOL_FLOOR:.1e} (10 rounding units), got {value!r}", name
+        )
     return [float(v) for v in arr]
 
 

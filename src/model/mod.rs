@@ -7,31 +7,43 @@
 //! * [`rhs`](mod@rhs): the first-order right-hand side of Eq. (1), generic over the scalar [`Real`]
 //!   (`f64`, or [`Dual`] numbers for exact derivatives);
 //! * [`jacobian`](mod@jacobian): the exact Jacobian of the right-hand side by dual numbers;
+//! * [`equilibrium`], [`search`]: fixed points (Newton refinement, stability, the systematic
+//!   search over the balance curves of [`balance`], [`contour`] and [`crossing`]) and the
+//!   [`pose`] labels of the pendulums;
 //! * [`energy`]: mechanical energy, damper and friction powers (the energy balance);
 //! * [`observables`]: named derived quantities for output and analysis;
 //! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`].
 //!
 //! This module is pure Rust; the Python binding only converts and calls.
 
+pub mod balance;
+pub mod contour;
+pub mod crossing;
 pub mod dual;
 pub mod energy;
+pub mod equilibrium;
 pub mod forces;
 pub mod jacobian;
 pub mod observables;
 pub mod params;
+pub mod pose;
 pub mod real;
 pub mod rhs;
+pub mod search;
 pub mod state;
 pub mod stick_slip;
 
 pub use dual::Dual;
+pub use equilibrium::{refine, EquilibriumError, NewtonOptions, Stability};
 pub use forces::{normal_forces, Forces};
 pub use jacobian::{jacobian, rhs_and_jacobian, static_jacobian};
 pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
 pub use params::{
     param_doc, ParamDoc, ParamError, ParamKind, Params, N_PARAMS, PARAM_DOCS, PARAM_NAMES,
 };
+pub use pose::{Pose, PoseKind};
 pub use real::Real;
 pub use rhs::{rhs, rhs_generic};
+pub use search::{find_equilibria, Equilibrium, SearchError, SearchOptions};
 pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};
 pub use stick_slip::{StickSlip, SINGULAR_FRACTION};

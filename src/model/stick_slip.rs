@@ -64,22 +64,20 @@ impl System for StickSlip {
         out[..2].copy_from_slice(&normal_forces(&self.params, y));
     }
 
-    fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
+    fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
+        // The time is not repeated here: the integrator's failure message states it.
         let p = &self.params;
         // Non-finite values first: every comparison below would be false for NaN.
         if let Some((i, v)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             let name = STATE_NAMES.get(i).copied().unwrap_or("?");
-            return Err(format!(
-                "state component {name} became non-finite ({v}) at t = {t} s"
-            ));
+            return Err(format!("state component {name} became non-finite ({v})"));
         }
         let springs = [(1, p.l10, y[DX1]), (2, p.l20, y[DX2])];
         for (i, l0, dx) in springs {
             let length = l0 + dx;
             if length <= SINGULAR_FRACTION * l0 {
                 return Err(format!(
-                    "pendulum {i} spring length l{i}0 + dx{i} = {length:e} m reached zero at \
-                     t = {t} s"
+                    "pendulum {i} spring length l{i}0 + dx{i} = {length:e} m reached zero"
                 ));
             }
         }
@@ -97,8 +95,7 @@ impl System for StickSlip {
             let r = (x + rho * sin).hypot(depth - rho * cos);
             if r <= SINGULAR_FRACTION * depth {
                 return Err(format!(
-                    "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa}) at \
-                     t = {t} s"
+                    "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa})"
                 ));
             }
         }

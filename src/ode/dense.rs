@@ -129,18 +129,20 @@ impl DenseOutput {
         Some((*self.t_start.first()?, *self.t_end.last()?))
     }
 
+    /// Whether `t` lies in the covered span (NaN never does).
+    pub fn contains(&self, t: f64) -> bool {
+        match self.span() {
+            Some((a, b)) => a.min(b) <= t && t <= a.max(b),
+            None => false,
+        }
+    }
+
     /// Evaluates the solution at `t` into `out`; `None` when `t` is outside the covered span.
     pub fn eval(&self, t: f64, out: &mut [f64]) -> Option<()> {
-        let (a, b) = self.span()?;
-        let forward = self.h[0] > 0.0;
-        let inside = if forward {
-            a <= t && t <= b
-        } else {
-            b <= t && t <= a
-        };
-        if !inside {
+        if !self.contains(t) {
             return None;
         }
+        let forward = self.h[0] > 0.0;
         // First segment whose end is at or beyond t, in the direction of integration.
         let idx = if forward {
             self.t_end.partition_point(|&e| e < t)
@@ -172,7 +174,8 @@ impl DenseOutput {
         r: Vec<f64>,
     ) -> Option<Self> {
         let m = h.len();
-        if t_start.len() != m || t_end.len() != m || r.len() != m * N_COEFFS * n || n == 0 {
+        let expected = m.checked_mul(N_COEFFS)?.checked_mul(n)?;
+        if n == 0 || t_start.len() != m || t_end.len() != m || r.len() != expected {
             return None;
         }
         Some(Self {

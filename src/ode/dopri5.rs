@@ -180,6 +180,9 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
     fn integrate(&mut self, interrupt: Interrupt<'_>) -> Result<Status, Failure> {
         let (sys, opts) = (self.sys, self.opts);
         let tab = &DOPRI5;
+        // The initial point is output first, so that even a failure at the first evaluation
+        // leaves (t0, y0) in the partial solution.
+        self.emit_initial();
         sys.rhs(self.t, &self.y, &mut self.work.k[0]);
         self.stats.n_rhs = 1;
         if self.work.k[0].iter().any(|v| !v.is_finite()) {
@@ -204,7 +207,6 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
                 )
             }
         };
-        self.emit_initial();
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
         sys.switches(self.t, &self.y, &mut self.sw_prev);
 

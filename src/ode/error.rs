@@ -71,12 +71,41 @@ pub enum FailureKind {
 
 /// A numerical failure at time `t`.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("{} at t = {t}", describe(.kind))]
+#[error("{} at t = {}", describe(.kind), format_time(*.t))]
 pub struct Failure {
     /// What went wrong.
     pub kind: FailureKind,
     /// Time reached when it happened (the last accepted time).
     pub t: f64,
+}
+
+/// A time for a message: plain decimals in the usual range, scientific notation outside it, at
+/// most 10 significant digits (`0.0025798843`, `1.5e20`).
+pub fn format_time(t: f64) -> String {
+    let a = t.abs();
+    if t == 0.0 || (1e-4..1e7).contains(&a) {
+        let digits = (9 - a.log10().floor() as i32).clamp(0, 16) as usize;
+        let s = format!("{t:.digits$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
+        s.to_string()
+    } else {
+        let s = format!("{t:.9e}");
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
+    }
 }
 
 fn describe(kind: &FailureKind) -> String {

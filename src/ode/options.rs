@@ -82,7 +82,7 @@ impl Options {
             r == 0.0 && a == 0.0
         });
         if both_zero {
-            return bad("rtol", "rtol and atol must not both be zero".into());
+            return bad("rtol", "must not be zero where atol is zero too".into());
         }
         if !(self.uround > 1e-35 && self.uround < 1.0) {
             return bad(

@@ -52,17 +52,29 @@ pub fn rk_step<S: System + ?Sized>(
     sys.rhs(t + h, y_new, &mut k[N_STAGES - 1]);
 }
 
-/// `out = y + h * sum_{j < s} a_j k_j`, skipping zero coefficients.
+/// `out = y + h * (sum_{j < s} a_j k_j)`, skipping zero coefficients.
+///
+/// The order of the floating-point operations is that of `dopri5.f` (sum the weighted stages
+/// first, then scale by `h`; the single-term second stage as `(h a_21) k_1`), so that the
+/// accept/reject decisions, which in stability-limited runs sit at the edge of `err = 1`, are
+/// taken exactly as by the reference code and step counts can be compared with it.
 #[inline]
 fn stage_state(a: &[f64; N_STAGES], y: &[f64], h: f64, k: &[Vec<f64>], s: usize, out: &mut [f64]) {
-    out.copy_from_slice(y);
-    for (j, kj) in k.iter().enumerate().take(s) {
-        let ha = h * a[j];
-        if ha != 0.0 {
-            for (o, kji) in out.iter_mut().zip(kj) {
-                *o += ha * kji;
+    if s == 1 {
+        let ha = h * a[0];
+        for ((o, yi), k0) in out.iter_mut().zip(y).zip(&k[0]) {
+            *o = yi + ha * k0;
+        }
+        return;
+    }
+    for (i, (o, yi)) in out.iter_mut().zip(y).enumerate() {
+        let mut acc = 0.0;
+        for (aj, kj) in a.iter().zip(k).take(s) {
+            if *aj != 0.0 {
+                acc += aj * kj[i];
             }
         }
+        *o = yi + h * acc;
     }
 }
 

@@ -64,20 +64,20 @@ impl DenseSolution {
         t: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let times = t.as_slice()?;
+        // Every time is checked before anything is allocated, so that an absurd object (built
+        // by `from_parts`) is an error, not an allocation failure.
+        if let Some(&bad) = times.iter().find(|&&tj| !self.inner.contains(tj)) {
+            return Err(self.outside(bad));
+        }
         let n = self.inner.dim();
         let m = times.len();
-        // Column-major (n x m) filled by columns, so that each evaluation writes contiguously.
+        // Row-major (n x m): row i is component i at every requested time.
         let mut out = vec![0.0; n * m];
         let mut col = vec![0.0; n];
         for (j, &tj) in times.iter().enumerate() {
-            self.inner.eval(tj, &mut col).ok_or_else(|| {
-                let (a, b) = self.inner.span().unwrap_or((f64::NAN, f64::NAN));
-                PyValueError::new_err(format!(
-                    "t = {tj} is outside the solution's span [{a}, {b}]"
-                ))
-            })?;
-            for i in 0..n {
-                out[i * m + j] = col[i];
+            self.inner.eval(tj, &mut col);
+            for (i, v) in col.iter().enumerate() {
+                out[i * m + j] = *v;
             }
         }
         out.into_pyarray(py).reshape([n, m])
@@ -85,11 +85,24 @@ impl DenseSolution {
 
     /// State at one time `t`: shape `(n,)`.
     fn eval_one<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if !self.inner.contains(t) {
+            return Err(self.outside(t));
+        }
         let mut out = vec![0.0; self.inner.dim()];
-        self.inner.eval(t, &mut out).ok_or_else(|| {
-            let (a, b) = self.inner.span().unwrap_or((f64::NAN, f64::NAN));
-            PyValueError::new_err(format!("t = {t} is outside the solution's span [{a}, {b}]"))
-        })?;
+        self.inner.eval(t, &mut out);
         Ok(out.into_pyarray(py))
+    }
+}
+
+impl DenseSolution {
+    fn outside(&self, t: f64) -> PyErr {
+        match self.inner.span() {
+            Some((a, b)) => {
+                PyValueError::new_err(format!("t = {t} is outside the solution's span [{a}, {b}]"))
+            }
+            None => {
+                PyValueError::new_err(format!("t = {t} is outside the solution's span (empty)"))
+            }
+        }
     }
 }

@@ -6,7 +6,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::import_exception;
 use pyo3::PyErr;
 
-use crate::model::ParamError;
+use crate::model::{EquilibriumError, ParamError, SearchError};
 use crate::ode::InputError;
 use crate::simulate::SimulateError;
 
@@ -15,6 +15,7 @@ import_exception!(stickslip.errors, InitialStateError);
 import_exception!(stickslip.errors, TimeSpanError);
 import_exception!(stickslip.errors, OptionError);
 import_exception!(stickslip.errors, EventError);
+import_exception!(stickslip.errors, FixedPointError);
 
 /// Errors of the binding layer: the core's, plus arrays of the wrong shape.
 #[derive(Debug)]
@@ -23,6 +24,20 @@ pub enum BindingError {
     Core(SimulateError),
     /// An array argument of the wrong length or shape; names the argument.
     Shape(String),
+    /// From the fixed-point search or the Newton refinement of an equilibrium.
+    FixedPoint(SearchError),
+}
+
+impl From<SearchError> for BindingError {
+    fn from(e: SearchError) -> Self {
+        Self::FixedPoint(e)
+    }
+}
+
+impl From<EquilibriumError> for BindingError {
+    fn from(e: EquilibriumError) -> Self {
+        Self::FixedPoint(SearchError::Equilibrium(e))
+    }
 }
 
 impl From<SimulateError> for BindingError {
@@ -41,24 +56,33 @@ impl From<BindingError> for PyErr {
     fn from(e: BindingError) -> Self {
         match e {
             BindingError::Shape(msg) => PyValueError::new_err(msg),
+            BindingError::FixedPoint(e) => {
+                let msg = e.to_string();
+                match e {
+                    SearchError::Param(p) => ParameterError::new_err((msg, p.field)),
+                    SearchError::Unsupported { field, .. } => ParameterError::new_err((msg, field)),
+                    SearchError::Equilibrium(_) => FixedPointError::new_err(msg),
+                }
+            }
             BindingError::Core(e) => {
                 let msg = e.to_string();
                 match e {
                     SimulateError::Param(p) => ParameterError::new_err((msg, p.field)),
-                    SimulateError::UnknownEvent { .. } | SimulateError::EventLevel { .. } => {
-                        EventError::new_err(msg)
-                    }
+                    SimulateError::UnknownEvent { .. }
+                    | SimulateError::EventLevel { .. }
+                    | SimulateError::EventDirection { .. } => EventError::new_err((msg, "events")),
                     SimulateError::Input(input) => match input {
                         InputError::Options(o) => OptionError::new_err((msg, o.field)),
                         InputError::Dimension { .. } | InputError::InitialState(_) => {
-                            InitialStateError::new_err(msg)
+                            InitialStateError::new_err((msg, "y0"))
                         }
                         InputError::NotFinite { ref what, .. } if what.starts_with("y0") => {
-                            InitialStateError::new_err(msg)
+                            InitialStateError::new_err((msg, "y0"))
                         }
-                        InputError::NotFinite { .. }
-                        | InputError::EmptySpan(_)
-                        | InputError::BadTimes(_) => TimeSpanError::new_err(msg),
+                        InputError::BadTimes(_) => TimeSpanError::new_err((msg, "t_eval")),
+                        InputError::NotFinite { .. } | InputError::EmptySpan(_) => {
+                            TimeSpanError::new_err((msg, "t_span"))
+                        }
                     },
                 }
             }

@@ -2,6 +2,7 @@
 //! arguments, calls the pure-Rust core and converts results; the core never names pyo3.
 
 mod dense;
+mod equilibrium;
 mod error;
 mod solve;
 
@@ -12,6 +13,8 @@ use pyo3::prelude::*;
 mod _core {
     #[pymodule_export]
     use super::dense::DenseSolution;
+    #[pymodule_export]
+    use super::equilibrium::{fixed_point_near_py, fixed_points_py, jacobian_py};
     #[pymodule_export]
     use super::solve::{quantity_py, rhs_py, solve_py, validate_params_py};
 

@@ -25,7 +25,7 @@ const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
 /// Runs `f`, turning a Rust panic into `stickslip.errors.InternalError` so that no panic
 /// (pyo3's `PanicException`, a `BaseException`) ever reaches Python code.
-fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
+pub(super) fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
     catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
         let detail = payload
             .downcast_ref::<&str>()
@@ -38,7 +38,7 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
     })
 }
 
-fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
+pub(super) fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
     let v = values
         .as_slice()
         .map_err(|_| BindingError::Shape("params must be contiguous".into()))?;
@@ -53,7 +53,10 @@ fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingErro
     Ok(p)
 }
 
-fn state_from(y: &PyReadonlyArray1<'_, f64>, what: &str) -> Result<[f64; N_STATES], BindingError> {
+pub(super) fn state_from(
+    y: &PyReadonlyArray1<'_, f64>,
+    what: &str,
+) -> Result<[f64; N_STATES], BindingError> {
     let v = y
         .as_slice()
         .map_err(|_| BindingError::Shape(format!("{what} must be contiguous")))?;
@@ -100,6 +103,12 @@ pub fn quantity_py<'py>(
             ys.shape()
         ))
         .into());
+    }
+    // `as_slice` accepts any contiguous layout; only C order has the rows where we read them.
+    if !ys.is_c_contiguous() {
+        return Err(
+            BindingError::Shape("states must be a C-contiguous (m, 16) array".into()).into(),
+        );
     }
     let flat = ys
         .as_slice()

@@ -14,6 +14,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from PIL import Image
+from stickslip._geometry import Layout, bob_positions, poses
 from stickslip.animation import SystemArtist, draw_frame, frame_times, write_animation
 
 # Few frames and a tiny figure (8 in at 16 dpi: 128 pixels wide) keep every file quick.
@@ -177,3 +178,53 @@ def test_system_artist_moves_its_artists_in_place(sol: ss.Solution, ax: Axes) ->
     artist.update(sol.sol(0.5), 0.5, (trail, trail))
     ax.figure.canvas.draw()
     assert (len(ax.lines), len(ax.patches), len(ax.texts), len(ax.collections)) == counts
+
+
+def test_drawn_elements_deflect_as_in_eq_1() -> None:
+    """The sketch's springs stretch by the deflections of Eq. (1): ``P_1x / k_1x =
+    l_1y theta_1 + x_1``, ``P_2x / k_2x = l_2y theta_2 - x_2``, ``P_iy / k_iy = l_ix theta_i``
+    (compression), ``P / k = x_2 - x_1``; the pendulum spring is ``l_i0 + dx_i`` long."""
+    p = ss.Params(l1x=0.4, l1y=0.6, l2x=0.55, l2y=0.45, l20=0.7)
+    lay = Layout.of(p)
+    y = np.zeros(16)
+    x1, th1, phi1, dx1, x2, th2, phi2, dx2 = 0.02, 1e-3, 0.7, 0.03, -0.015, -2e-3, -2.5, -0.04
+    y[:8] = x1, th1, phi1, dx1, x2, th2, phi2, dx2
+    one, two = poses(lay, y)
+
+    def dist(a: np.ndarray, b: np.ndarray) -> float:
+        return float(np.hypot(*(a - b)))
+
+    top = np.array([0.0, lay.roller_r])
+    tol = {"rel": 0, "abs": 1e-8}  # sin(theta) = theta to 1e-9 here
+    assert dist(one.down, one.face) - lay.rest_horizontal(0) == pytest.approx(
+        p.l1y * th1 + x1, **tol
+    )
+    assert dist(two.down, two.face) - lay.rest_horizontal(1) == pytest.approx(
+        p.l2y * th2 - x2, **tol
+    )
+    assert lay.rest_vertical(0) - dist(one.side, one.roller + top) == pytest.approx(
+        p.l1x * th1, **tol
+    )
+    assert lay.rest_vertical(1) - dist(two.side, two.roller + top) == pytest.approx(
+        p.l2x * th2, **tol
+    )
+    half = np.array([lay.block_w / 2, 0.0])
+    faces = dist(one.pin + half, two.pin - half)
+    assert faces - lay.rest_coupling() == pytest.approx(x2 - x1, abs=1e-12)
+    assert dist(one.pin, one.bob) == pytest.approx(p.l10 + dx1, abs=1e-12)
+    assert dist(two.pin, two.bob) == pytest.approx(p.l20 + dx2, abs=1e-12)
+    # the horizontal elements stay horizontal, the vertical ones vertical
+    assert one.face[1] == one.down[1] and two.roller[0] == two.side[0]
+
+
+def test_bobs_are_where_the_core_puts_them(sol: ss.Solution) -> None:
+    """Bob positions of the drawing are the core's ``xp_i, yp_i`` (oscillator 2 shifted by L)."""
+    bobs = bob_positions(sol.params, sol.y)
+    np.testing.assert_allclose(bobs[0, 0], sol["xp1"], atol=1e-12)
+    np.testing.assert_allclose(bobs[0, 1], sol["yp1"], atol=1e-12)
+    np.testing.assert_allclose(bobs[1, 0], sol["xp2"] + sol.params.L, atol=1e-12)
+    np.testing.assert_allclose(bobs[1, 1], sol["yp2"], atol=1e-12)
+    lay = Layout.of(sol.params)
+    for k in (0, sol.t.size // 2, sol.t.size - 1):
+        one, two = poses(lay, sol.y[:, k])
+        np.testing.assert_allclose(np.stack((one.bob, two.bob)), bobs[:, :, k], atol=1e-12)

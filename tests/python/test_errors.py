@@ -425,12 +425,6 @@ def test_non_finite_right_hand_side() -> None:
     assert err.solution.failure == ("non_finite", 0.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Rust bug: a failure at the first right-hand-side evaluation returns before the "
-    "initial point is emitted (src/ode/dopri5.rs, integrate), so the partial solution is "
-    "empty, unlike every other failure at t0 (e.g. step size underflow keeps (t0, y0))",
-)
 def test_non_finite_at_start_keeps_the_initial_point() -> None:
     span = (0.0, 1.0)
     with pytest.raises(NonFiniteError) as info:
@@ -556,12 +550,6 @@ def test_core_quantity_other_inputs() -> None:
         _core.quantity(p, "N1", np.zeros((3, 32))[:, ::2])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Rust bug: quantity() reads an F-ordered (m, 16) array with as_slice(), which accepts "
-    "any contiguous layout, so the states are silently misread in memory order "
-    "(src/python/solve.rs, quantity_py); Solution.observable passes C order and is not affected",
-)
 @pytest.mark.parametrize("layout", ["fortran", "transposed"])
 def test_core_quantity_reads_non_c_ordered_states_correctly(layout: str) -> None:
     p = Params().as_array()
@@ -617,13 +605,6 @@ def test_core_dense_solution_bad_parts() -> None:
         empty.eval_one(0.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=BaseException,
-    reason="Rust bug: DenseSolution.from_parts accepts any dimension n with zero segments; "
-    "eval/eval_one then allocate n floats outside the panic guard and 'capacity overflow' "
-    "reaches Python as pyo3's PanicException",
-)
 def test_core_dense_solution_absurd_dimension_is_not_a_panic() -> None:
     dense = _core.DenseSolution.from_parts(2**61, [], [], [], [])
     with pytest.raises(ValueError):

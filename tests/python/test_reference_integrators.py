@@ -175,16 +175,6 @@ def test_step_sequence_matches_hairers_dopri5(scenario, rtol, atol):
     assert np.all(np.abs(sol.y[:, -1] - y_ref) <= 1e-11 * np.maximum(1.0, np.abs(y_ref)))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "stability-limited run (stick phases, m = 0.1, rtol 1e-4): accept/reject decisions sit "
-        "at err ~ 1 and the rounding difference of our stage sums (y + sum (h a_j) k_j instead of "
-        "dopri5.f's y + h * sum a_j k_j, src/ode/step.rs stage_state) flips one of them; "
-        "measured NFCN 22088 vs Hairer 22286. Remove this marker once the stage arithmetic "
-        "follows dopri5.f."
-    ),
-)
 def test_step_sequence_matches_hairers_dopri5_in_a_stiff_stick_phase():
     params = stickslip.Params(m=0.1)
     ref, sol, ours = compare_with_hairer(params, np.zeros(16), 20.0, 1e-4, 1e-7)

@@ -1,0 +1,246 @@
+"""Fixed points (equilibria) of the model, their stability and a table of them."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from .errors import InitialStateError, ParameterError
+from .params import Params
+from .solution import STATE_NAMES
+
+__all__ = ["FixedPoint", "fixed_point_near", "fixed_points", "format_table", "jacobian", "main"]
+
+_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
+
+
+@dataclass(frozen=True, eq=False)
+class FixedPoint:
+    """One equilibrium of Eq. (1): every velocity and acceleration zero.
+
+    With friction on and ``v_dr != 0`` it is a steady sliding state: the blocks rest while the
+    belt slides under them at ``v_rel = v_dr``.
+
+    Attributes
+    ----------
+    y : ndarray, shape (16,)
+        The state (positions, then zero velocities; see ``STATE_NAMES``), read-only. The
+        angles ``phi1``, ``phi2`` lie in ``(-pi, pi]``.
+    eigenvalues : ndarray of complex, shape (16,)
+        Eigenvalues of the exact Jacobian ``d(dy/dt)/dy`` at ``y``, by decreasing real part.
+    stable : bool
+        Asymptotically stable by linearisation: ``n_unstable == 0 and n_zero == 0``. A
+        marginal point (``n_zero > 0``, e.g. undamped or a continuum of equilibria) is not
+        reported stable, whatever its nonlinear stability.
+    n_unstable : int
+        Eigenvalues with real part above ``1e-9 * max(1, max |eigenvalue|)``.
+    n_zero : int
+        Eigenvalues whose real part is within that threshold of zero.
+    residual : float
+        Largest acceleration at ``y`` (m/s^2 or rad/s^2).
+    label : str
+        E.g. ``"pendulum 1 hanging, pendulum 2 tilted left"``.
+    poses : tuple of str
+        The pose of each pendulum: ``"hanging"``, ``"tilted left"``, ``"tilted right"``,
+        ``"inverted"`` or ``"bob below repelling body"``.
+    """
+
+    y: npt.NDArray[np.float64]
+    eigenvalues: npt.NDArray[np.complex128]
+    stable: bool
+    n_unstable: int
+    n_zero: int
+    residual: float
+    label: str
+    poses: tuple[str, str]
+
+    def __getitem__(self, name: str) -> float:
+        """A state component by name, e.g. ``point["phi1"]``."""
+        if name not in _INDEX:
+            raise KeyError(f"unknown state component '{name}'; known: {' '.join(STATE_NAMES)}")
+        return float(self.y[_INDEX[name]])
+
+    @classmethod
+    def _from_core(cls, d: dict[str, Any]) -> FixedPoint:
+        y = np.asarray(d["y"], dtype=float)
+        eigenvalues = np.asarray(d["eigenvalues"], dtype=complex)
+        y.setflags(write=False)
+        eigenvalues.setflags(write=False)
+        first, second = d["poses"]
+        return cls(
+            y=y,
+            eigenvalues=eigenvalues,
+            stable=bool(d["stable"]),
+            n_unstable=int(d["n_unstable"]),
+            n_zero=int(d["n_zero"]),
+            residual=float(d["residual"]),
+            label=str(d["label"]),
+            poses=(str(first), str(second)),
+        )
+
+
+def _state(y: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
+    try:
+        arr = np.ascontiguousarray(y, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InitialStateError(f"{what} must be an array of 16 numbers: {exc}", what) from None
+    if arr.shape != (len(STATE_NAMES),):
+        raise InitialStateError(f"{what} must have shape (16,), got {arr.shape}", what)
+    if not np.all(np.isfinite(arr)):
+        raise InitialStateError(f"{what} must be finite", what)
+    return arr
+
+
+def jacobian(params: Params | None, y: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """The exact Jacobian ``d(dy/dt)/dy`` of Eq. (1) at state ``y``, shape ``(16, 16)``.
+
+    Row ``i`` holds the derivatives of ``dy/dt[i]``. Computed in one pass of forward-mode dual
+    numbers through the Rust right-hand side, so it is exact up to rounding. At the kinks the
+    branch the value selects is differentiated: at ``N_i = 0`` friction counts as off; at
+    ``v_rel_i = 0`` the friction force is differentiable (``tanh(0) = 0`` cancels the kink of
+    ``|v_rel|``).
+    """
+    params = Params() if params is None else params
+    return _core.jacobian(params.as_array(), _state(y, "y"))
+
+
+def fixed_points(
+    params: Params | None = None,
+    *,
+    n_angle: int = 512,
+    n_radius: int = 160,
+    x_max: float | None = None,
+    tol: float = 1e-12,
+) -> list[FixedPoint]:
+    """Every equilibrium of the model, refined to ``tol``, with its linear stability.
+
+    The search is systematic: each pendulum's balance reduces to a curve in its bob plane
+    (the bob position fixes the block position), traced on a log-polar grid of ``n_angle`` x
+    ``n_radius`` nodes around the repelling body; the two block equations become the crossings
+    of two plane curves, and every crossing is refined by Newton on the eight position
+    equations (see the Rust module ``stickslip::model::search``). Block positions are searched
+    in ``|x_i| <= x_max`` (default: ``4 (L_i + l_i0)`` or more for soft springs).
+
+    Parameters
+    ----------
+    params : Params, optional
+        Model parameters; the paper's Section 2 values by default (friction on: the steady
+        sliding states).
+    n_angle, n_radius : int
+        Grid resolution; the result must not change when they grow.
+    x_max : float, optional
+        Searched range of block positions (m).
+    tol : float
+        Newton's tolerance on the largest acceleration (m/s^2, rad/s^2).
+
+    Returns
+    -------
+    list of FixedPoint
+        Sorted by the poses of pendulum 1, then pendulum 2 (hanging, tilted left, tilted right,
+        bob below repelling body, inverted).
+    """
+    params = Params() if params is None else params
+    for name, value in (("n_angle", n_angle), ("n_radius", n_radius)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 4:
+            raise ParameterError(f"{name} must be an integer >= 4, got {value!r}", name)
+    found = _core.fixed_points(
+        params.as_array(), n_angle=n_angle, n_radius=n_radius, x_max=x_max, tol=tol
+    )
+    return [FixedPoint._from_core(d) for d in found]
+
+
+def fixed_point_near(
+    y0: npt.ArrayLike, params: Params | None = None, *, tol: float = 1e-12
+) -> FixedPoint:
+    """The equilibrium that damped Newton reaches from the positions of ``y0`` (shape (16,)).
+
+    Raises :class:`~stickslip.errors.FixedPointError` if Newton does not converge.
+    """
+    params = Params() if params is None else params
+    return FixedPoint._from_core(
+        _core.fixed_point_near(params.as_array(), _state(y0, "y0"), tol=tol)
+    )
+
+
+_POSITIONS = STATE_NAMES[:8]
+
+
+def format_table(points: Sequence[FixedPoint], *, markdown: bool = False) -> str:
+    """The fixed points as a table: number, label, stability, counts and the positions.
+
+    Plain text by default (for the terminal), a Markdown table with ``markdown=True``.
+    Angles are in radians, lengths in metres.
+    """
+    header = ["#", "state", "stable", "unstable", "max Re", *_POSITIONS, "residual"]
+    rows = [
+        [
+            str(i + 1),
+            p.label,
+            "yes" if p.stable else "no",
+            str(p.n_unstable) + (f" (+{p.n_zero} zero)" if p.n_zero else ""),
+            f"{p.eigenvalues.real.max():+.3f}",
+            # round(..) + 0.0 prints a tiny negative value as +0.00000, not -0.00000.
+            *(f"{round(p[name], 5) + 0.0:+.5f}" for name in _POSITIONS),
+            f"{p.residual:.0e}",
+        ]
+        for i, p in enumerate(points)
+    ]
+    if markdown:
+        lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        return "\n".join(lines)
+    widths = [max(len(c) for c in col) for col in zip(header, *rows, strict=True)]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(
+            c.ljust(w) if j == 1 else c.rjust(w)
+            for j, (c, w) in enumerate(zip(cells, widths, strict=True))
+        )
+
+    return "\n".join([line(header), *(line(r) for r in rows)])
+
+
+def _override(text: str) -> tuple[str, float]:
+    key, sep, value = text.partition("=")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    try:
+        return key, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{key}: not a number: {value!r}") from None
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Print the fixed-point table: ``main(["mu_st=0", "kappa=1", "--markdown"])``.
+
+    The arguments are parameter overrides ``KEY=VALUE`` (keys as in :class:`Params`) and
+    ``--markdown``; returns the exit status. This is the body of ``stickslip fixed-points``.
+    (The module is imported by the package, so it is not meant for ``python -m``.)
+    """
+    parser = argparse.ArgumentParser(
+        prog="stickslip fixed-points",
+        description="Find every fixed point of the model and print them with their stability.",
+    )
+    parser.add_argument(
+        "overrides", nargs="*", type=_override, metavar="KEY=VALUE", help="e.g. mu_st=0 kappa=1"
+    )
+    parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    args = parser.parse_args(argv)
+    try:
+        params = Params(**dict(args.overrides))
+    except ParameterError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    points = fixed_points(params)
+    stable = sum(p.stable for p in points)
+    print(f"{len(points)} fixed points ({stable} stable) for {params!r}")
+    print(format_table(points, markdown=args.markdown))
+    return 0
+

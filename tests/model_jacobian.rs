@@ -1,0 +1,303 @@
+//! The exact Jacobian by dual numbers against central finite differences, a closed-form trace,
+//! its block structure, and the generic right-hand side against golden values of the `f64`-only
+//! code it replaced.
+
+use std::f64::consts::PI;
+use stickslip::model::{jacobian, rhs, rhs_and_jacobian, static_jacobian, Forces, Params};
+
+const N: usize = 16;
+
+/// Deterministic xorshift64* generator.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// A random state away from every kink and singularity: pendulums longer than 30 % of their
+/// rest length, bobs farther than 20 % of `L_i` from their bodies, normal forces above 1 N and
+/// belt-relative velocities above 0.05 m/s in magnitude.
+fn smooth_state(rng: &mut Rng, p: &Params) -> [f64; N] {
+    loop {
+        let mut y = [0.0; N];
+        for i in [0, 4] {
+            y[i] = rng.uniform(-0.3, 0.3);
+            y[i + 1] = rng.uniform(-0.2, 0.2);
+            y[i + 2] = rng.uniform(-PI, PI);
+            y[i + 3] = rng.uniform(-0.2, 0.2);
+        }
+        for v in &mut y[8..] {
+            *v = rng.uniform(-1.0, 1.0);
+        }
+        let f = Forces::new(p, &y);
+        let ok = f.rho1 > 0.3 * p.l10
+            && f.rho2 > 0.3 * p.l20
+            && f.r1 > 0.2 * p.L1
+            && f.r2 > 0.2 * p.L2
+            && f.N1.abs() > 1.0
+            && f.N2.abs() > 1.0
+            && f.v_rel1.abs() > 0.05
+            && f.v_rel2.abs() > 0.05;
+        if ok {
+            return y;
+        }
+    }
+}
+
+fn eval(p: &Params, y: &[f64; N]) -> [f64; N] {
+    let mut d = [0.0; N];
+    rhs(p, y, &mut d);
+    d
+}
+
+/// Parameter sets: the paper's (tanh saturated on the belt's scale), a smooth friction law
+/// (`eps = 0.1`, so the tanh slope is exercised), and no friction or repulsion.
+fn parameter_sets() -> Vec<Params> {
+    let paper = Params::default();
+    let smooth = Params { eps: 0.1, ..paper };
+    let plain = Params {
+        mu1_st: 0.0,
+        mu2_st: 0.0,
+        kappa1: 0.0,
+        kappa2: 0.0,
+        ..paper
+    };
+    vec![paper, smooth, plain]
+}
+
+#[test]
+fn jacobian_matches_central_differences() {
+    let mut rng = Rng(0x5eed_1234);
+    for p in parameter_sets() {
+        for _ in 0..40 {
+            let y = smooth_state(&mut rng, &p);
+            let mut jac = [[0.0; N]; N];
+            jacobian(&p, &y, &mut jac);
+            for j in 0..N {
+                let h = 1e-6 * (1.0 + y[j].abs());
+                let (mut yp, mut ym) = (y, y);
+                yp[j] += h;
+                ym[j] -= h;
+                let (fp, fm) = (eval(&p, &yp), eval(&p, &ym));
+                for i in 0..N {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let exact = jac[i][j];
+                    assert!(
+                        (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
+                        "d f{i} / d y{j}: exact {exact:e}, central difference {fd:e} at {y:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn block_structure_and_value_part() {
+    let mut rng = Rng(77);
+    let p = Params::default();
+    for _ in 0..20 {
+        let y = smooth_state(&mut rng, &p);
+        let mut dydt = [0.0; N];
+        let mut jac = [[0.0; N]; N];
+        rhs_and_jacobian(&p, &y, &mut dydt, &mut jac);
+        // The value part of the dual evaluation is the f64 right-hand side, bit for bit.
+        assert_eq!(dydt.map(f64::to_bits), eval(&p, &y).map(f64::to_bits));
+        for (i, row) in jac.iter().enumerate().take(8) {
+            for (j, &v) in row.iter().enumerate() {
+                assert_eq!(v, if j == i + 8 { 1.0 } else { 0.0 }, "entry ({i}, {j})");
+            }
+        }
+        // The static Jacobian is the bottom-left block at zero velocity.
+        let mut rest = y;
+        rest[8..].fill(0.0);
+        let q: [f64; 8] = rest[..8].try_into().unwrap();
+        let (mut acc, mut block) = ([0.0; 8], [[0.0; 8]; 8]);
+        static_jacobian(&p, &q, &mut acc, &mut block);
+        jacobian(&p, &rest, &mut jac);
+        assert_eq!(acc, eval(&p, &rest)[8..]);
+        for i in 0..8 {
+            assert_eq!(block[i], jac[i + 8][..8]);
+        }
+    }
+}
+
+/// The divergence of the vector field in closed form. Only the damping terms, the Coriolis
+/// term `-2 rho' phi' / rho` and the friction slope survive on the diagonal of the velocity
+/// block; the pendulum damper also acts on the block through `Q_x = T sin(phi)` and on the
+/// friction through `Q_y = T cos(phi)`.
+fn trace_formula(p: &Params, y: &[f64; N]) -> f64 {
+    let f = Forces::new(p, y);
+    let osc = [
+        (
+            p.M1, p.m1, p.B1, p.c1x, p.c1, p.c1y, p.l1x, p.l1y, p.cp1, p.mu1_st, p.delta1,
+        ),
+        (
+            p.M2, p.m2, p.B2, p.c2x, p.c2, p.c2y, p.l2x, p.l2y, p.cp2, p.mu2_st, p.delta2,
+        ),
+    ];
+    let per = [
+        (f.N1, f.v_rel1, f.sin_phi1, f.cos_phi1, f.rho1, y[11]),
+        (f.N2, f.v_rel2, f.sin_phi2, f.cos_phi2, f.rho2, y[15]),
+    ];
+    let mut trace = 0.0;
+    for ((big_m, m, b, cx, ct, cy, lx, ly, cp, mu, delta), (n, v, s, c, rho, rho_dot)) in
+        osc.into_iter().zip(per)
+    {
+        let (law, slope) = if n > 0.0 {
+            let den = 1.0 + delta * v.abs();
+            let t = (v / p.eps).tanh();
+            let law = t * mu / den;
+            let slope = mu * ((1.0 - t * t) / p.eps / den - t * delta * v.signum() / (den * den));
+            (law, slope)
+        } else {
+            (0.0, 0.0)
+        };
+        // x'': -c - c_ix from the dampers, -N f'(v_rel) from friction (v_rel = v_dr - x').
+        let dxdd_dxdot = (-p.c - cx - n * slope) / big_m;
+        // dx'' = ... - x'' sin(phi) - T / m: x'' feels c_p through Q_x and through N in F_fr.
+        let dxdd_ddxdot = cp * (s + law * c) / big_m;
+        // theta'': -c_i - l_iy^2 c_ix - l_ix^2 c_iy over B_i.
+        trace += dxdd_dxdot + (-ct - cx * ly * ly - cy * lx * lx) / b
+            - 2.0 * rho_dot / rho
+            - s * dxdd_ddxdot
+            - cp / m;
+    }
+    trace
+}
+
+#[test]
+fn trace_matches_closed_form() {
+    let mut rng = Rng(4242);
+    for p in parameter_sets() {
+        for _ in 0..30 {
+            let y = smooth_state(&mut rng, &p);
+            let mut jac = [[0.0; N]; N];
+            jacobian(&p, &y, &mut jac);
+            let trace: f64 = (0..N).map(|i| jac[i][i]).sum();
+            let expected = trace_formula(&p, &y);
+            assert!(
+                (trace - expected).abs() <= 1e-10 * expected.abs().max(1.0),
+                "trace {trace} vs closed form {expected}"
+            );
+        }
+    }
+}
+
+#[test]
+fn kinks_follow_the_documented_branch() {
+    let p = Params::default();
+    let mut y = [0.0; N];
+    y[8] = p.v_dr; // v_rel1 = 0 exactly.
+    y[12] = p.v_dr - 0.3;
+    let mut jac = [[0.0; N]; N];
+    jacobian(&p, &y, &mut jac);
+    let n1 = Forces::new(&p, &y).N1;
+    // Two-sided derivative of N tanh(v / eps) mu / (1 + delta |v|) at v = 0 is N mu / eps.
+    let expected = (-p.c - p.c1x - n1 * p.mu1_st / p.eps) / p.M1;
+    assert!((jac[8][8] - expected).abs() <= 1e-12 * expected.abs());
+
+    // Contact lost (N1 < 0, via a strongly negative theta1): friction contributes nothing.
+    let mut lifted = y;
+    lifted[1] = -1.0;
+    lifted[8] = p.v_dr - 0.2;
+    assert!(Forces::new(&p, &lifted).N1 < 0.0);
+    jacobian(&p, &lifted, &mut jac);
+    assert_eq!(jac[8][8], (-p.c - p.c1x) / p.M1);
+}
+
+/// Replays the random states of the golden-value generator: a 64-bit LCG.
+fn lcg(s: &mut u64) -> f64 {
+    *s = s
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    (*s >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// `dy/dt` bit patterns of the first three generated states with the paper's parameters, as the
+/// `f64`-only right-hand side (before it was made generic over `Real`) computed them. The
+/// generic code must keep the order of every floating-point operation.
+const GOLDEN: [[u64; N]; 3] = [
+    [
+        0x3fe42be60971967c,
+        0xbfe3f50bf52b7560,
+        0x3fef5c148ba4c7de,
+        0x3feeea6858c388ee,
+        0xbfe5a7a4cd287ffc,
+        0x3fe4defd08686062,
+        0xbfa6939155eed000,
+        0xbfd568def3c313e8,
+        0x406560c1cd75cf3b,
+        0x40852ee3147f7eff,
+        0xc061f2d574b2a9ab,
+        0x4081add3a2c16b44,
+        0x401bafdd9b118d18,
+        0xc073fe790668e3ec,
+        0xc040a4d25d11b4c1,
+        0x404e12b3c8f9f29b,
+    ],
+    [
+        0x3fe6accc08a92e72,
+        0xbfdf234aa7768adc,
+        0xbfda78f582e808f8,
+        0xbfb7fa1809ebeb60,
+        0x3feccc20b051b8f4,
+        0xbfede2198338b3d0,
+        0xbfecd9a477709398,
+        0x3fe9e18218189ea2,
+        0x40518547d3ba77f0,
+        0x407159e0bfbf8ab2,
+        0x405b9166715748c6,
+        0x4070c748b8fcffc0,
+        0x4052fa5cce7f9766,
+        0xc06c8581bc4c37ef,
+        0xc062e4a810fd52ab,
+        0xc0486ef902eef2ab,
+    ],
+    [
+        0x3fe0000c97e8cb9d,
+        0xbfd6924b97cb1300,
+        0x3fe68da17058036e,
+        0xbfef46a7d17af74e,
+        0x3fa275e88bd51e80,
+        0x3fdd11015eb5888c,
+        0x3feadf55554cbb38,
+        0x3fe088a67948e054,
+        0x4062eb5d4e5f8c90,
+        0x40762118563ee50f,
+        0x4074045a5d10cf02,
+        0x4074f2b4c17e3ed0,
+        0xc059657ee5a848bc,
+        0x4081b2c02cfa3966,
+        0xc06b41310921b2b6,
+        0x4063086bbb1872f5,
+    ],
+];
+
+#[test]
+fn generic_f64_path_reproduces_the_old_bits() {
+    let p = Params::default();
+    let mut s = 12345u64;
+    for golden in GOLDEN {
+        let mut y = [0.0; N];
+        for v in y.iter_mut() {
+            *v = 2.0 * lcg(&mut s) - 1.0;
+        }
+        if lcg(&mut s) < 0.3 {
+            y[8] = p.v_dr + 1e-4 * (lcg(&mut s) - 0.5);
+        }
+        if lcg(&mut s) < 0.05 {
+            y[8] = p.v_dr;
+        }
+        assert_eq!(eval(&p, &y).map(f64::to_bits), golden);
+    }
+}
