@@ -8,12 +8,13 @@ from pathlib import Path
 import matplotlib as mpl
 import numpy as np
 import pytest
-import stickslip as ss
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from PIL import Image
+
+import stickslip as ss
 from stickslip._geometry import Layout, bob_positions, poses
 from stickslip.animation import SystemArtist, draw_frame, frame_times, write_animation
 

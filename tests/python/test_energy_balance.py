@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import stickslip
 from lagrangian_model import derive
 from numpy.polynomial.legendre import leggauss
+
+import stickslip
 
 # A non-trivial initial state: large pendulum angles, stretched/compressed springs, all moving.
 Y0 = np.array(

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 import pytest
+
 import stickslip
 from stickslip import (
     EventError,

@@ -13,6 +13,7 @@ import threading
 import time
 
 import pytest
+
 from stickslip import Params, simulate
 
 #: The Fig. 11 case: stiff in its stick phases, about a million steps per second of wall time.

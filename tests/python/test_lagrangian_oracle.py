@@ -18,8 +18,9 @@ import math
 
 import numpy as np
 import pytest
-import stickslip
 from lagrangian_model import derive
+
+import stickslip
 
 RTOL = 1e-12
 SEED = 20240611

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+
 import stickslip
 from stickslip import ParameterError, Params, _core
 

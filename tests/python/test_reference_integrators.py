@@ -16,9 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import stickslip
 from lagrangian_model import derive
 from scipy.integrate import ode, solve_ivp
+
+import stickslip
 
 # A swinging start (large pendulum angles, all components moving).
 Y0 = np.array(

@@ -14,6 +14,7 @@ import pickle
 import numpy as np
 import numpy.typing as npt
 import pytest
+
 import stickslip
 from stickslip import Event, EventError, Params, Solution, simulate, zero_state
 
