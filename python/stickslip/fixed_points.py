@@ -243,4 +243,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"{len(points)} fixed points ({stable} stable) for {params!r}")
     print(format_table(points, markdown=args.markdown))
     return 0
-

@@ -8,7 +8,7 @@
 //! of Eq. (3) is the constant-velocity value at `v_rel = v_dr` times `N_i` and the equilibrium
 //! is an equilibrium of the full 16-dimensional flow. [`refine`] solves these equations by a
 //! damped Newton method whose Jacobian is the exact position block of
-//! [`crate::model::jacobian`]; [`Stability::of`] classifies an equilibrium by the eigenvalues of
+//! [`crate::model::jacobian()`]; [`Stability::of`] classifies an equilibrium by the eigenvalues of
 //! the full 16 x 16 Jacobian. The systematic search for all equilibria is
 //! [`crate::model::search`].
 

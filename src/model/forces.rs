@@ -21,7 +21,7 @@ use super::state::{
 /// kept so that the right-hand side evaluates each trigonometric function once.
 ///
 /// Generic over the scalar type ([`Real`]): `Forces` (that is `Forces<f64>`) for values, and
-/// `Forces<Dual<N>>` when the derivatives are carried along (see [`crate::model::jacobian`]).
+/// `Forces<Dual<N>>` when the derivatives are carried along (see [`crate::model::jacobian()`]).
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Forces<T = f64> {

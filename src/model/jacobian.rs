@@ -36,7 +36,7 @@ pub fn jacobian(p: &Params, y: &[f64; N_STATES], jac: &mut [[f64; N_STATES]; N_S
 }
 
 /// The right-hand side `dydt = f(y)` and its Jacobian `jac = df/dy` in one evaluation (the value
-/// parts of the dual evaluation are exactly [`crate::model::rhs`]).
+/// parts of the dual evaluation are exactly [`crate::model::rhs()`]).
 pub fn rhs_and_jacobian(
     p: &Params,
     y: &[f64; N_STATES],
