@@ -6,7 +6,7 @@ by
 * ``stickslip.simulate`` (Rust Dormand-Prince 5(4), Hairer's step control),
 * ``solve_ivp`` with ``RK45``, ``DOP853`` and ``LSODA``, the right-hand side being
   ``lambda t, y: stickslip.rhs(params, y)`` (the Rust rhs, the fastest public Python rhs),
-* optionally (``--numpy``, on by default) ``solve_ivp(RK45)`` with a plain NumPy port of the
+* unless ``--no-numpy`` is given, ``solve_ivp(RK45)`` with a plain NumPy port of the
   right-hand side, as a typical user would write it (checked against ``stickslip.rhs`` at
   random states before anything is timed),
 
@@ -15,9 +15,9 @@ at matched tolerances ``rtol`` in (1e-6, 1e-8, 1e-10) with ``atol = 1e-3 rtol``.
 What is measured
 ----------------
 * Wall time of the call as users make it (default output: every step, no ``t_eval``, no dense
-  output), ``time.perf_counter``; median of ``--reps-ours`` (default 11) repetitions for
-  ``simulate`` and ``--reps-scipy`` (default 3) for each ``solve_ivp`` method, after one
-  untimed run of each.
+  output), ``time.perf_counter``; median of ``--reps-ours`` repetitions for ``simulate``
+  (default 11, 5 with ``--quick``) and of ``--reps-scipy`` for each ``solve_ivp`` method
+  (default 5, 3 with ``--quick``), after one untimed run of each.
 * Right-hand-side evaluations (``nfev``) and steps of the timed run.
 * Error: a separate run with identical settings plus ``dense_output=True``, evaluated at 201
   uniform times in [0, 20] by each solver's own interpolant (the step sequence is the one of the
@@ -30,14 +30,14 @@ What is measured
   errors below can be trusted.
 
 Run from the repository root: ``python benches/compare.py [--quick] [--out benches/results]``.
-Writes ``compare.md`` (tables and set-up) and ``compare.csv`` into ``--out``.
+Writes ``compare.md`` (tables and set-up), ``compare.csv`` and, if matplotlib is installed,
+``compare.png`` (work-precision plot) into ``--out``.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
-import datetime
 import math
 import os
 import platform
@@ -51,8 +51,9 @@ from pathlib import Path
 
 import numpy as np
 import scipy
-import stickslip
 from scipy.integrate import solve_ivp
+
+import stickslip
 
 T_SPAN = (0.0, 20.0)
 N_EVAL = 201
@@ -224,7 +225,7 @@ def per_call_us(fn: Callable[[], object], number: int = 20000, repeat: int = 5) 
 
 def machine() -> dict[str, str]:
     info = {
-        "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
@@ -299,6 +300,32 @@ def table_md(rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def work_precision_plot(results: list[Row], out: Path) -> Path | None:
+    """Median time against error per solver, as ``compare.png``, if matplotlib is installed."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for solver in dict.fromkeys(r.solver for r in results):
+        rs = [r for r in results if r.solver == solver]
+        ax.loglog([r.error for r in rs], [r.median for r in rs], "o-", label=solver)
+    ax.set_xlabel("max abs error, 8 positions, 201 times")
+    ax.set_ylabel("wall time [s] (median)")
+    ax.set_title("Default case, 20 s, atol = 1e-3 rtol: work-precision")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "compare.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="rtol 1e-6 and 1e-8 only, fewest reps")
@@ -310,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = ap.parse_args(argv)
     reps_ours = args.reps_ours or (5 if args.quick else 11)
-    reps_scipy = args.reps_scipy or 3
+    reps_scipy = args.reps_scipy or (3 if args.quick else 5)
     if reps_ours < 5 or reps_scipy < 3:
         ap.error("need at least 5 repetitions for simulate and 3 for scipy")
     rtols = [1e-6, 1e-8] if args.quick else [1e-6, 1e-8, 1e-10]
@@ -330,8 +357,9 @@ def main(argv: list[str] | None = None) -> int:
     # Per-call cost of the right-hand sides (best of 5 x 20000 calls).
     y_probe = stickslip.zero_state() + 0.01
     arr = params.as_array()
+    rhs_call_s = per_call_us(lambda: fun(0.0, y_probe)) * 1e-6
     calls = {
-        "stickslip.rhs(params, y)": per_call_us(lambda: fun(0.0, y_probe)),
+        "stickslip.rhs(params, y)": rhs_call_s * 1e6,
         "stickslip._core.rhs(array, y) (private)": per_call_us(
             lambda: stickslip._core.rhs(arr, y_probe)
         ),
@@ -403,13 +431,20 @@ def main(argv: list[str] | None = None) -> int:
         rk = next(r for r in results if r.solver == "solve_ivp RK45" and r.rtol == rtol)
         ratio = rk.median / base.median
         ok = "met" if ratio >= TARGET_SPEEDUP else "MISSED"
+        # What solve_ivp spends per evaluation besides the rhs call itself, and the ratio it
+        # would leave even with a free rhs (same nfev): the ceiling of the speed-up.
+        own = rk.median / rk.nfev - rhs_call_s
+        ceiling = own * rk.nfev / base.median
         verdicts.append(
             f"rtol {rtol:g}: solve_ivp RK45 / simulate = {ratio:.1f}x "
             f"(target >= {TARGET_SPEEDUP:g}x: {ok}); "
-            f"errors {rk.error:.1e} (RK45) vs {base.error:.1e} (ours)"
+            f"errors {rk.error:.1e} (RK45) vs {base.error:.1e} (ours); "
+            f"solve_ivp's own cost {own * 1e6:.2f} us per nfev besides the "
+            f"{rhs_call_s * 1e6:.2f} us rhs call: {ceiling:.0f}x even with a free rhs"
         )
     print()
     print("\n".join(verdicts))
+    plot = work_precision_plot(results, args.out)
     print(f"load average (1 min) at start {load_start[0]:.2f}, at end {load_end[0]:.2f}")
 
     args.out.mkdir(parents=True, exist_ok=True)
@@ -468,6 +503,7 @@ def main(argv: list[str] | None = None) -> int:
         "",
         *[f"- {v}" for v in verdicts],
         "",
+        *([f"![work-precision]({plot.name})", ""] if plot is not None else []),
         "Per call of the rhs from Python (best of 5 loops):",
         "",
         *[f"- {k}: {v:.3f} us" for k, v in calls.items()],
@@ -475,6 +511,8 @@ def main(argv: list[str] | None = None) -> int:
     ]
     (args.out / "compare.md").write_text("\n".join(md))
     print(f"wrote {args.out / 'compare.md'} and {args.out / 'compare.csv'}")
+    if plot is not None:
+        print(f"wrote {plot}")
     return 0
 
 

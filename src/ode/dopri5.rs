@@ -10,7 +10,7 @@
 use super::controller::{Decision, PiController};
 use super::dense::{DenseOutput, DenseSegment};
 use super::error::{Failure, FailureKind, InputError};
-use super::events::{Event, Scanner, Surfaces, Switches};
+use super::events::{Direction, Event, Scanner, Surfaces, Switches};
 use super::hinit::initial_step;
 use super::options::Options;
 use super::solution::{EventRecord, Output, Solution, Status};
@@ -130,6 +130,7 @@ struct Run<'a, S: System + ?Sized> {
     y_out: Vec<f64>,
     records: Vec<EventRecord>,
     dense: Option<DenseOutput>,
+    modes: Vec<(f64, u64)>,
     outcome: Result<Status, Failure>,
 }
 
@@ -169,6 +170,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             y_out: Vec::new(),
             records: vec![EventRecord::default(); events.len()],
             dense: dense_output.then(|| DenseOutput::new(n)),
+            modes: Vec::new(),
             outcome: Ok(Status::Finished),
         }
     }
@@ -180,8 +182,11 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
     fn integrate(&mut self, interrupt: Interrupt<'_>) -> Result<Status, Failure> {
         let (sys, opts) = (self.sys, self.opts);
         let tab = &DOPRI5;
-        // The initial point is output first, so that even a failure at the first evaluation
-        // leaves (t0, y0) in the partial solution.
+        // A hybrid system picks its initial mode (and may project y0 onto it) before anything
+        // else; the initial point is then output first, so that even a failure at the first
+        // evaluation leaves (t0, y0) in the partial solution.
+        sys.start(self.t, &mut self.y);
+        self.log_mode();
         self.emit_initial();
         sys.rhs(self.t, &self.y, &mut self.work.k[0]);
         self.stats.n_rhs = 1;
@@ -417,13 +422,34 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         if !restart {
             return StepEnd::Continue;
         }
-        // Restart on the far side of the surface: fresh derivative, fresh function values.
+        // Restart on the far side of the surface. Every switching function that has changed sign
+        // by now is reported to the system (two may cross together, e.g. in a symmetric
+        // configuration), which may change its mode and project the state; then fresh
+        // derivative and fresh function values.
+        self.sys
+            .switches(self.t, &self.y, self.sw_scan.values_mut());
+        for i in 0..self.sw_prev.len() {
+            let (a, b) = (self.sw_prev[i], self.sw_scan.values_mut()[i]);
+            if Direction::Either.crosses(a, b) {
+                self.sys
+                    .on_switch(i, if b > a { 1 } else { -1 }, self.t, &mut self.y);
+            }
+        }
+        self.log_mode();
         self.sys.rhs(self.t, &self.y, &mut self.work.k[0]);
         self.stats.n_rhs += 1;
         self.stats.n_switches += 1;
         self.sys.switches(self.t, &self.y, &mut self.sw_prev);
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
         StepEnd::Restart
+    }
+
+    /// Appends the system's mode to the log if it differs from the last entry.
+    fn log_mode(&mut self) {
+        let mode = self.sys.mode();
+        if self.modes.last().is_none_or(|&(_, m)| m != mode) {
+            self.modes.push((self.t, mode));
+        }
     }
 
     fn emit_initial(&mut self) {
@@ -484,6 +510,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             events: self.records,
             stats: self.stats,
             dense: self.dense,
+            modes: self.modes,
             outcome: self.outcome,
         }
     }

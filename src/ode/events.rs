@@ -176,6 +176,11 @@ impl Scanner {
         &self.g_a
     }
 
+    /// A scratch buffer of one value per function (overwritten by the next scan).
+    pub fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.g_b
+    }
+
     /// Finds every crossing of `surf` on `(0, theta_max]` of `seg`, given the values `g_start` at
     /// `theta = 0`. `y_max`, if given, is the exact state at `theta_max` (the step's `y_new`),
     /// used instead of the interpolant so that consecutive steps see identical boundary values.

@@ -48,6 +48,9 @@ pub struct Solution {
     pub stats: Stats,
     /// The continuous solution, when it was asked for.
     pub dense: Option<DenseOutput>,
+    /// The discrete mode of a hybrid system ([`crate::ode::System::mode`]) from each time on:
+    /// `(t0, initial mode)` first, then one entry per change.
+    pub modes: Vec<(f64, u64)>,
     /// `Ok` with how the run ended, or the failure; in both cases the fields above hold what was
     /// computed.
     pub outcome: Result<Status, Failure>,

@@ -25,6 +25,25 @@ pub trait System {
     /// Writes the switching-function values at `(t, y)` into `out` (length [`System::n_switches`]).
     fn switches(&self, _t: f64, _y: &[f64], _out: &mut [f64]) {}
 
+    /// Called once before the first evaluation: a hybrid system chooses its initial discrete
+    /// mode from `(t, y)` here (and may project `y` onto that mode's constraint). Default: nothing.
+    ///
+    /// Discrete state lives behind interior mutability (a `Cell`) in the implementing type, so
+    /// that the integrator keeps taking `&self`; each run uses its own system value.
+    fn start(&self, _t: f64, _y: &mut [f64]) {}
+
+    /// Called at a located crossing of switching function `index` (`sign` +1 rising, -1
+    /// falling), at the restart point on the far side of the surface. A hybrid system updates
+    /// its discrete mode here and may project `y` (for example onto a sticking constraint); the
+    /// switching functions may differ after the call. Default: nothing (a plain kink in `f`).
+    fn on_switch(&self, _index: usize, _sign: i32, _t: f64, _y: &mut [f64]) {}
+
+    /// A code of the current discrete mode, logged with its time whenever it changes
+    /// (`Solution::modes`). Default: 0, a system without modes.
+    fn mode(&self) -> u64 {
+        0
+    }
+
     /// Checks that `(t, y)` is an admissible state, one where `f` is defined.
     ///
     /// Returns a message describing the singularity (for example a pendulum spring of zero
@@ -48,6 +67,15 @@ impl<S: System + ?Sized> System for &S {
     }
     fn switches(&self, t: f64, y: &[f64], out: &mut [f64]) {
         (**self).switches(t, y, out)
+    }
+    fn start(&self, t: f64, y: &mut [f64]) {
+        (**self).start(t, y)
+    }
+    fn on_switch(&self, index: usize, sign: i32, t: f64, y: &mut [f64]) {
+        (**self).on_switch(index, sign, t, y)
+    }
+    fn mode(&self) -> u64 {
+        (**self).mode()
     }
     fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
         (**self).check_state(t, y)
