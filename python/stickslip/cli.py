@@ -23,7 +23,7 @@ PAPER_SCENES: tuple[str, ...] = tuple(f"fig{n:02d}" for n in range(3, 14))
 _FORMATS = ("png", "pdf", "svg")
 _EPILOG = (
     "SCENE_OR_FILE is a packaged scene (see 'stickslip scenes') or a TOML file; "
-    "exit status: 0 success, 1 failed integration, 2 bad input."
+    "exit status: 0 success, 1 failed integration or missing module, 2 bad input."
 )
 
 

@@ -352,14 +352,14 @@ def plot_configuration(
     artists.append(
         ax.annotate(
             r"$v_{dr}$",
-            xy=(right - 0.1, -half_h - 1.8 * belt),
-            xytext=(right - 0.5, -half_h - 1.8 * belt),
+            xy=(p["L"] / 2 + 0.3, -half_h - 2.5 * belt),
+            xytext=(p["L"] / 2 - 0.3, -half_h - 2.5 * belt),
             arrowprops={"arrowstyle": "->", "color": "0.4"},
             va="center",
             fontsize="small",
         )
     )
-    blocks = []
+    blocks, lowest = [], 0.0
     for i, off in ((1, 0.0), (2, p["L"])):
         k = 4 * (i - 1)
         x, theta, phi, dx = q[k : k + 4]
@@ -392,6 +392,7 @@ def plot_configuration(
         # Pendulum: pivot at the block, bob at distance l_i0 + dx_i, phi_i = 0 hanging.
         length = p[f"l{i}0"] + dx
         bob = np.array([bx + length * np.sin(phi), -length * np.cos(phi)])
+        lowest = min(lowest, float(bob[1]))
         artists += ax.plot(*_zigzag(np.array([bx, 0.0]), bob, width=0.025), color=color, lw=1)
         artists.append(ax.add_patch(Circle((bx, 0.0), 0.015, color="k")))
         artists.append(ax.add_patch(Circle(tuple(bob), 0.05, color=color, zorder=3)))
@@ -401,9 +402,9 @@ def plot_configuration(
         color="0.3",
         lw=0.8,
     )
-    low = -max(p["L1"], p["L2"]) - 0.15
+    low = min(-max(p["L1"], p["L2"]) - 0.15, -max(p["l10"], p["l20"]) - 0.2, lowest - 0.1)
     ax.set_xlim(left, right)
-    ax.set_ylim(min(low, -max(p["l10"], p["l20"]) - 0.2), max(p["l10"], p["l20"]) + 0.25)
+    ax.set_ylim(low, max(p["l10"], p["l20"]) + 0.25)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

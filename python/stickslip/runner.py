@@ -182,23 +182,63 @@ def _fig_sync(result: SceneResult) -> Figure:
     return fig  # type: ignore[no-any-return]
 
 
+def _pose_grid(points: list[Any]) -> tuple[list[str], list[str]] | None:
+    """Row (pendulum 1) and column (pendulum 2) poses when the points are every combination of
+    the two pendulums' poses (as in Figs. 3-4), else None."""
+    found = [getattr(fp, "poses", None) for fp in points]
+    if any(p is None or len(p) != 2 for p in found):
+        return None
+    poses = [(str(p[0]), str(p[1])) for p in found if p is not None]
+    rows = list(dict.fromkeys(p[0] for p in poses))
+    cols = list(dict.fromkeys(p[1] for p in poses))
+    if len(points) != len(rows) * len(cols) or len(set(poses)) != len(points):
+        return None
+    return rows, cols
+
+
+def _short(pose: str) -> str:
+    return pose.replace("bob below repelling body", "below its body")
+
+
 def _fig_configurations(result: SceneResult) -> Figure:
     from .plots import plot_configuration
 
     points = result.fixed_points or []
-    cols = 2 if len(points) <= 4 else 4
-    rows = max(1, -(-len(points) // cols))
-    fig, ax = _new(rows, cols, (3.2 * cols, 1.9 * rows + 0.5))
-    for k, axis in enumerate(ax.flat):
-        if k >= len(points):
-            axis.set_axis_off()
-            continue
-        fp = points[k]
-        kind = "stable" if fp.stable else f"unstable ({fp.n_unstable})"
-        plot_configuration(
-            result.scene.params, fp.y, ax=axis, title=f"({k + 1}) {fp.label}: {kind}"
-        )
+    grid = _pose_grid(points)
+    if grid is not None:
+        rows, cols = len(grid[0]), len(grid[1])
+        cells = [(grid[0].index(fp.poses[0]), grid[1].index(fp.poses[1])) for fp in points]
+    else:
+        cols = min(4, max(1, len(points)))
+        rows = max(1, -(-len(points) // cols))
+        cells = [divmod(k, cols) for k in range(len(points))]
+    width = 2.0 if cols > 2 else 3.2
+    fig, ax = _new(rows, cols, (width * cols + 0.4, 0.48 * width * rows + 0.8))
+    for axis in ax.flat:
+        axis.set_axis_off()
+    for k, (fp, (r, c)) in enumerate(zip(points, cells, strict=True)):
+        axis = ax[r, c]
+        axis.set_axis_on()
+        status = "stable" if fp.stable else f"{fp.n_unstable} unstable"
+        plot_configuration(result.scene.params, fp.y, ax=axis, title=f"({k + 1}) {status}")
+        if fp.stable:
+            axis.title.set_color("tab:green")
+            axis.title.set_fontweight("bold")
         axis.label_outer()
+        if grid is not None and c == 0:
+            axis.set_ylabel(f"{_short(grid[0][r])}\ny [m]", fontsize="small")
+        if grid is not None and r == rows - 1:
+            axis.set_xlabel(f"x [m]\n{_short(grid[1][c])}", fontsize="small")
+    # One scale for every panel: the deepest bob sets the lower limit of all.
+    used = [ax[r, c] for r, c in cells]
+    if used:
+        low = min(a.get_ylim()[0] for a in used)
+        high = max(a.get_ylim()[1] for a in used)
+        for axis in used:
+            axis.set_ylim(low, high)
+    if grid is not None:
+        fig.supylabel("pose of pendulum 1", fontsize="medium")
+        fig.supxlabel("pose of pendulum 2", fontsize="medium")
     return fig  # type: ignore[no-any-return]
 
 

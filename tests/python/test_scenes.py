@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 import re
 from pathlib import Path
 
@@ -68,7 +69,15 @@ def test_fixed_point_scenes(name):
     assert scene.run is None and scene.outputs.needs_fixed_points
     assert scene.params["mu1_st"] == scene.params["mu2_st"] == 0.0
     points = fixed_points.fixed_points(scene.params)
-    assert len(points) == {"fig03": 4, "fig04": 8}[name]
+    vertical = [p for p in points if all(abs(np.sin(p.y[k])) < 1e-6 for k in (2, 6))]
+    if name == "fig03":  # the paper's four: hanging or inverted, only both hanging stable
+        assert len(points) == len(vertical) == 4
+        assert [bool(np.cos(p.y[2]) > 0 and np.cos(p.y[6]) > 0) for p in points if p.stable] == [
+            True
+        ]
+    else:  # the paper's eight include the vertical ones, all unstable, and stable ones between
+        assert len(points) >= 8 and not any(p.stable for p in vertical)
+        assert any(p.stable for p in points)
 
 
 def test_paper_parameters_of_the_scenes():
@@ -213,10 +222,15 @@ def test_file_level_errors(tmp_path):
     assert error_of(by_name).startswith(f"{by_name}: unknown scene 'fig99'")
 
 
-def test_scene_errors_are_input_errors():
+def test_scene_errors_are_input_errors_and_pickle(tmp_path):
     with pytest.raises(ValueError, match="unknown scene"):
         load_scene("nope")
     assert issubclass(SceneError, ss.InputError)
+    path = write(tmp_path, "bad.toml", 'description = "x"\n[run]\nrtol = "a"\n')
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    again = pickle.loads(pickle.dumps(info.value))
+    assert str(again) == str(info.value) and again.file == str(path) and again.key == "[run].rtol"
 
 
 def test_run_options_t_eval():
