@@ -12,8 +12,9 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from .errors import InitialStateError, ParameterError
+from .errors import ParameterError
 from .params import Params
+from .simulate import checked_state
 from .solution import STATE_NAMES
 
 __all__ = ["FixedPoint", "fixed_point_near", "fixed_points", "format_table", "jacobian", "main"]
@@ -86,18 +87,6 @@ class FixedPoint:
         )
 
 
-def _state(y: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
-    try:
-        arr = np.ascontiguousarray(y, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InitialStateError(f"{what} must be an array of 16 numbers: {exc}", what) from None
-    if arr.shape != (len(STATE_NAMES),):
-        raise InitialStateError(f"{what} must have shape (16,), got {arr.shape}", what)
-    if not np.all(np.isfinite(arr)):
-        raise InitialStateError(f"{what} must be finite", what)
-    return arr
-
-
 def jacobian(params: Params | None, y: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """The exact Jacobian ``d(dy/dt)/dy`` of Eq. (1) at state ``y``, shape ``(16, 16)``.
 
@@ -108,7 +97,7 @@ def jacobian(params: Params | None, y: npt.ArrayLike) -> npt.NDArray[np.float64]
     ``|v_rel|``).
     """
     params = Params() if params is None else params
-    return _core.jacobian(params.as_array(), _state(y, "y"))
+    return _core.jacobian(params.as_array(), checked_state(y, "y"))
 
 
 def fixed_points(
@@ -165,7 +154,7 @@ def fixed_point_near(
     """
     params = Params() if params is None else params
     return FixedPoint._from_core(
-        _core.fixed_point_near(params.as_array(), _state(y0, "y0"), tol=tol)
+        _core.fixed_point_near(params.as_array(), checked_state(y0, "y0"), tol=tol)
     )
 
 

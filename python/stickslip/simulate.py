@@ -45,14 +45,8 @@ _U64_MAX = 2**64 - 1
 _RTOL_FLOOR = 10 * float(np.finfo(float).eps)
 
 
-def zero_state() -> npt.NDArray[np.float64]:
-    """The paper's initial condition: every state component zero, shape ``(16,)``."""
-    return np.zeros(len(STATE_NAMES))
-
-
-def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
-    if y is None:
-        return zero_state()
+def checked_state(y: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
+    """``y`` as a C-contiguous float array of shape (16,), finite; else InitialStateError."""
     try:
         arr = np.ascontiguousarray(y, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -66,6 +60,18 @@ def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
             f"{what}[{i}] ({STATE_NAMES[i]}) must be finite, got {arr[i]}", what
         )
     return arr
+
+
+def zero_state() -> npt.NDArray[np.float64]:
+    """The paper's initial condition: every state component zero, shape ``(16,)``."""
+    return np.zeros(len(STATE_NAMES))
+
+
+def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
+    """``y`` as a checked float array of shape (16,); ``None`` is the zero state."""
+    if y is None:
+        return zero_state()
+    return checked_state(y, what)
 
 
 def _positive(name: str, value: float | None, *, allow_inf: bool = False) -> None:
