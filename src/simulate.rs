@@ -1,13 +1,18 @@
-//! Running the paper's model: named events (a state or observable crossing a level) turned into
-//! integrator events, and one call that validates and integrates.
+//! Running the paper's model: the friction law (the paper's `tanh` or the exact event-driven
+//! one), named events (a state or observable crossing a level) turned into integrator events, and
+//! one call that validates and integrates.
 //!
 //! This is the glue between [`crate::model`] and the model-agnostic [`crate::ode`]; the Python
 //! binding calls [`simulate`] and only converts its arguments and results.
 
 use thiserror::Error;
 
-use crate::model::{state_index, Observable, ParamError, Params, StickSlip};
+use crate::model::{state_index, Observable, ParamError, Params, StickSlip, SwitchFriction};
 use crate::ode::{self, Direction, Event, InputError, Interrupt, Options, Output, Solution};
+
+/// The integration method of a run, chosen by `Options::method` (`Options::for_method` gives the
+/// reference code's step control for it): DOPRI5, DOP853, RODAS, or `Auto`.
+pub use crate::ode::Method;
 
 /// A quantity of the model addressed by name: a state component or an observable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +39,46 @@ impl Quantity {
             Self::State(i) => y[*i],
             Self::Observable(o) => o.eval(p, y),
         }
+    }
+
+    /// Its value at state `y` in the event-driven model `sys`, whose current mode decides the
+    /// friction forces.
+    #[inline]
+    pub fn eval_switch(&self, sys: &SwitchFriction, y: &[f64]) -> f64 {
+        match self {
+            Self::State(i) => y[*i],
+            Self::Observable(o) => sys.observable(*o, y),
+        }
+    }
+}
+
+/// The friction law of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Friction {
+    /// The paper's Eq. (3): `sign(v_rel)` regularised by `tanh(v_rel / eps)` ([`StickSlip`]).
+    #[default]
+    Tanh,
+    /// The exact sign with event-driven stick, slip and lift-off modes ([`SwitchFriction`]).
+    Switch,
+}
+
+impl Friction {
+    /// Every law, in [`Friction::NAMES`] order.
+    pub const ALL: [Friction; 2] = [Friction::Tanh, Friction::Switch];
+    /// The names used in Python (`friction="switch"`).
+    pub const NAMES: [&'static str; 2] = ["tanh", "switch"];
+
+    /// The law called `name` (one of [`Friction::NAMES`]), or `None`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::NAMES
+            .iter()
+            .position(|&n| n == name)
+            .map(|i| Self::ALL[i])
+    }
+
+    /// Its name in [`Friction::NAMES`].
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
     }
 }
 
@@ -89,11 +134,29 @@ pub enum SimulateError {
     },
 }
 
-/// Builds integrator events for `specs` on the model with parameters `p`.
+/// Builds integrator events for `specs` on the model with parameters `p` (the paper's `tanh`
+/// friction).
 pub fn make_events<'a>(
     p: &'a Params,
     specs: &[EventSpec],
 ) -> Result<Vec<Event<'a>>, SimulateError> {
+    build_events(specs, move |q: &Quantity, y: &[f64]| q.eval(p, y))
+}
+
+/// Builds integrator events for `specs` on the event-driven model `sys`: a friction force in an
+/// event is the one of the mode the step is integrated in.
+pub fn make_switch_events<'a>(
+    sys: &'a SwitchFriction,
+    specs: &[EventSpec],
+) -> Result<Vec<Event<'a>>, SimulateError> {
+    build_events(specs, move |q: &Quantity, y: &[f64]| q.eval_switch(sys, y))
+}
+
+/// Validates `specs` and turns each into `eval(quantity, y) - level`.
+fn build_events<'a, Q>(specs: &[EventSpec], eval: Q) -> Result<Vec<Event<'a>>, SimulateError>
+where
+    Q: Fn(&Quantity, &[f64]) -> f64 + Copy + Send + Sync + 'a,
+{
     specs
         .iter()
         .enumerate()
@@ -117,18 +180,21 @@ pub fn make_events<'a>(
                 });
             }
             let level = s.level;
-            let g = move |_t: f64, y: &[f64]| q.eval(p, y) - level;
+            let g = move |_t: f64, y: &[f64]| eval(&q, y) - level;
             Ok(Event::new(g, Direction::from_sign(s.direction), s.terminal))
         })
         .collect()
 }
 
-/// Integrates the model with parameters `params` over `t_span` from `y0`.
+/// Integrates the model with parameters `params` and friction law `friction` over `t_span` from
+/// `y0`. With [`Friction::Switch`] the solution's `modes` log holds the [`crate::model::Mode`]
+/// codes.
 ///
 /// Invalid input is an `Err`; a numerical failure is an `Ok` solution whose `outcome` holds it.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     params: &Params,
+    friction: Friction,
     t_span: (f64, f64),
     y0: &[f64],
     opts: &Options,
@@ -137,16 +203,35 @@ pub fn simulate(
     dense_output: bool,
     interrupt: Interrupt<'_>,
 ) -> Result<Solution, SimulateError> {
-    let sys = StickSlip::new(*params)?;
-    let events = make_events(&sys.params, events)?;
-    Ok(ode::solve(
-        &sys,
-        t_span,
-        y0,
-        opts,
-        output,
-        &events,
-        dense_output,
-        interrupt,
-    )?)
+    let solution = match friction {
+        Friction::Tanh => {
+            let sys = StickSlip::new(*params)?;
+            let events = make_events(&sys.params, events)?;
+            ode::solve(
+                &sys,
+                t_span,
+                y0,
+                opts,
+                output,
+                &events,
+                dense_output,
+                interrupt,
+            )
+        }
+        Friction::Switch => {
+            let sys = SwitchFriction::new(*params)?;
+            let events = make_switch_events(&sys, events)?;
+            ode::solve(
+                &sys,
+                t_span,
+                y0,
+                opts,
+                output,
+                &events,
+                dense_output,
+                interrupt,
+            )
+        }
+    };
+    Ok(solution?)
 }

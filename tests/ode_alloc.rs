@@ -6,7 +6,7 @@ use std::alloc::{GlobalAlloc, Layout, System as SysAlloc};
 use std::cell::Cell;
 
 use stickslip::model::{Params, StickSlip};
-use stickslip::ode::{solve, Direction, Event, Options, Output, System};
+use stickslip::ode::{solve, Direction, Event, Method, Options, Output, System};
 
 struct Counting;
 
@@ -43,9 +43,20 @@ static GLOBAL: Counting = Counting;
 
 /// Allocations made by one run to `t_end` and the number of steps it took.
 fn count<S: System>(sys: &S, y0: &[f64], t_end: f64, events: &[Event<'_>]) -> (usize, u64) {
+    count_with(Method::Dopri5, sys, y0, t_end, events)
+}
+
+/// The same with `method`.
+fn count_with<S: System>(
+    method: Method,
+    sys: &S,
+    y0: &[f64],
+    t_end: f64,
+    events: &[Event<'_>],
+) -> (usize, u64) {
     let opts = Options {
         max_steps: 10_000_000,
-        ..Options::default()
+        ..Options::for_method(method)
     };
     let output = Output::Times(vec![t_end]);
     let before = allocations();
@@ -111,4 +122,29 @@ fn model_with_switches_and_events_allocates_per_run_not_per_step() {
         short, long,
         "allocations: {short} for {steps_short} steps, {long} for {steps_long}"
     );
+}
+
+#[test]
+fn dop853_and_rodas_on_the_model_allocate_per_run_not_per_step() {
+    // RODAS's linear algebra for the model's 16 states lives on the stack; DOP853's lazily
+    // completed interpolant reuses its buffers.
+    let sys = StickSlip::new(Params::default()).unwrap();
+    let y0 = [0.0; 16];
+    for method in [Method::Dop853, Method::Rodas] {
+        let events = [Event::new(
+            |_t, y: &[f64]| y[2] - 10.0,
+            Direction::Either,
+            false,
+        )];
+        let (short, steps_short) = count_with(method, &sys, &y0, 2.0, &events);
+        let (long, steps_long) = count_with(method, &sys, &y0, 40.0, &events);
+        assert!(
+            steps_long > 5 * steps_short,
+            "{method}: {steps_short} vs {steps_long} steps"
+        );
+        assert_eq!(
+            short, long,
+            "{method}: allocations {short} for {steps_short} steps, {long} for {steps_long}"
+        );
+    }
 }

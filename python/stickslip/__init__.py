@@ -1,7 +1,11 @@
 """stickslip: two coupled stick-slip oscillators with spring pendulums, on a Rust core."""
 
 from ._core import __version__
+from .diagrams import basins, orbit_diagram, resonance_curve
+from .energy_exchange import energy_exchange
+from .energy_report import energy_report
 from .errors import (
+    ConvergenceError,
     EventError,
     FixedPointError,
     InitialStateError,
@@ -14,14 +18,22 @@ from .errors import (
     StepSizeError,
     StickslipError,
     StiffnessError,
+    StiffnessWarning,
+    SweepStoreError,
     TimeSpanError,
     TooManyStepsError,
 )
 from .events import QUANTITY_NAMES, Event
 from .fixed_points import FixedPoint, fixed_point_near, fixed_points, format_table, jacobian
+from .lyapunov import lyapunov, lyapunov_map
+from .nondimensional import nondimensionalize, simulate_dimensionless
 from .params import PARAM_NAMES, SHORTHANDS, Params, param_info
+from .poincare import periodic_orbit, poincare
 from .simulate import rhs, simulate, zero_state
 from .solution import STATE_NAMES, Solution, Stats
+from .spectra import linear_modes, spectrum
+from .sweep import load_sweep, sweep
+from .sync import synchronization
 
 OBSERVABLE_NAMES: tuple[str, ...] = tuple(QUANTITY_NAMES[len(STATE_NAMES) :])
 
@@ -31,6 +43,7 @@ __all__ = [
     "QUANTITY_NAMES",
     "SHORTHANDS",
     "STATE_NAMES",
+    "ConvergenceError",
     "Event",
     "EventError",
     "FixedPoint",
@@ -48,15 +61,33 @@ __all__ = [
     "StepSizeError",
     "StickslipError",
     "StiffnessError",
+    "StiffnessWarning",
+    "SweepStoreError",
     "TimeSpanError",
     "TooManyStepsError",
     "__version__",
+    "basins",
+    "energy_exchange",
+    "energy_report",
     "fixed_point_near",
     "fixed_points",
     "format_table",
     "jacobian",
+    "linear_modes",
+    "load_sweep",
+    "lyapunov",
+    "lyapunov_map",
+    "nondimensionalize",
+    "orbit_diagram",
     "param_info",
+    "periodic_orbit",
+    "poincare",
+    "resonance_curve",
     "rhs",
     "simulate",
+    "simulate_dimensionless",
+    "spectrum",
+    "sweep",
+    "synchronization",
     "zero_state",
 ]

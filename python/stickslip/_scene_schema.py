@@ -7,6 +7,7 @@ import difflib
 import math
 from typing import Any
 
+from . import _core
 from .errors import InputError
 from .params import PARAM_NAMES, SHORTHANDS
 from .solution import STATE_NAMES
@@ -25,8 +26,8 @@ FIGURE_KINDS: tuple[str, ...] = (
     "sync",
     "configurations",
 )
-#: Integration methods (``[run].method``).
-METHODS: tuple[str, ...] = ("dopri5",)
+#: Integration methods (``[run].method``): those of :func:`~stickslip.simulate`.
+METHODS: tuple[str, ...] = tuple(_core.METHODS)
 
 TABLES = ("params", "initial", "run", "outputs")
 _TOP_KEYS = ("name", "description", "extends", *TABLES)

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from . import __version__
+from . import __version__, analysis_cli, sweep_cli
 from .errors import InputError, IntegrationError
 from .scenes import Scene, list_scenes, load_scene
 
@@ -116,6 +116,8 @@ def _parser() -> argparse.ArgumentParser:
         "--duration", type=_positive_float, help="video length [s] (default: the animation's)"
     )
     anim.add_argument("--t-end", type=float, help="simulate up to this time [s]")
+    sweep_cli.add_parser(sub)
+    analysis_cli.add_parsers(sub)
     return parser
 
 
@@ -258,6 +260,8 @@ _COMMANDS = {
     "run": _cmd_run,
     "fixed-points": _cmd_fixed_points,
     "animate": _cmd_animate,
+    "sweep": sweep_cli.run,
+    **analysis_cli.COMMANDS,
 }
 
 

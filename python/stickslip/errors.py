@@ -8,6 +8,7 @@ if TYPE_CHECKING:
     from .solution import Solution
 
 __all__ = [
+    "ConvergenceError",
     "EventError",
     "FixedPointError",
     "InitialStateError",
@@ -21,6 +22,8 @@ __all__ = [
     "StepSizeError",
     "StickslipError",
     "StiffnessError",
+    "StiffnessWarning",
+    "SweepStoreError",
     "TimeSpanError",
     "TooManyStepsError",
 ]
@@ -91,6 +94,13 @@ class StiffnessError(IntegrationError):
     """Hairer's stiffness test fired and the run was asked to stop on stiffness."""
 
 
+class StiffnessWarning(UserWarning):
+    """A run of an explicit method was held back by stiffness: in the time spans named by the
+    message (and listed in ``solution.stats.stiff_spans``) its step was limited by stability, not
+    accuracy (Hairer's stiffness test). ``method="rodas"`` or ``"auto"`` avoids that cost.
+    Silence it with ``simulate(..., warn_stiff=False)`` or the :mod:`warnings` filters."""
+
+
 class NonFiniteError(IntegrationError):
     """The right-hand side produced NaN or infinity."""
 
@@ -104,5 +114,15 @@ class FixedPointError(StickslipError, RuntimeError):
     """Newton did not converge to an equilibrium, or its eigenvalues could not be computed."""
 
 
+class ConvergenceError(StickslipError, RuntimeError):
+    """An iterative analysis failed: Newton's method for a periodic orbit did not converge, or
+    the trajectory never returned to the section."""
+
+
 class InternalError(StickslipError, RuntimeError):
     """A bug inside stickslip (a Rust panic caught at the boundary). Please report it."""
+
+
+class SweepStoreError(InputError):
+    """A sweep's output folder holds another sweep, or a corrupt or foreign chunk; nothing was
+    mixed in. The message names the file."""

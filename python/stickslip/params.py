@@ -62,7 +62,12 @@ def _as_float(key: str, value: object) -> float:
         raise ParameterError(
             f"parameter '{key}' must be a real number, got {type(value).__name__} {value!r}", key
         )
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the float range
+        raise ParameterError(
+            f"parameter '{key}' must be finite, got an integer beyond the float range", key
+        ) from None
 
 
 class Params(Mapping[str, float]):

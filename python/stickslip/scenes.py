@@ -11,8 +11,9 @@ ending in ``.toml`` relative to the extending file), and the tables
 ``[initial]``
     Initial state by :data:`~stickslip.STATE_NAMES`; components not given are zero.
 ``[run]``
-    ``t_end`` (span ``[0, t_end]``) or ``t_span = [t0, t1]``; ``method`` (only ``"dopri5"``);
-    ``rtol``, ``atol``, ``max_step``, ``max_steps`` as in :func:`~stickslip.simulate`;
+    ``t_end`` (span ``[0, t_end]``) or ``t_span = [t0, t1]``; ``method`` (one of
+    :data:`METHODS`), ``rtol``, ``atol``, ``max_step``, ``max_steps`` as in
+    :func:`~stickslip.simulate`;
     ``samples``: the number of uniform output times, or ``"steps"`` for every accepted step.
 ``[outputs]``
     ``figures``: a list of :data:`FIGURE_KINDS`; ``data``: write the solution;
@@ -21,6 +22,10 @@ ending in ``.toml`` relative to the extending file), and the tables
 ``extends`` merges tables key by key, the extending file winning; ``t_end`` and ``t_span``
 replace each other, and so do a shorthand and the indexed keys it sets. Every error names the
 file and the key path; unknown tables and keys are errors.
+
+Scene files are data, never code: loading one parses TOML and nothing else (no pickle, no
+eval), and a file larger than :data:`MAX_SCENE_BYTES` or nested deeper than
+:data:`MAX_SCENE_DEPTH` is refused with a :class:`SceneError`.
 """
 
 from __future__ import annotations
@@ -46,6 +51,8 @@ from .solution import STATE_NAMES, Solution
 
 __all__ = [
     "FIGURE_KINDS",
+    "MAX_SCENE_BYTES",
+    "MAX_SCENE_DEPTH",
     "METHODS",
     "Outputs",
     "RunOptions",
@@ -73,7 +80,7 @@ class RunOptions:
     t_span: tuple[float, float]
     """Start and end time [s]."""
     method: str = "dopri5"
-    """Integration method; only Dormand-Prince 5(4) for now."""
+    """Integration method, one of :data:`METHODS` (see :func:`~stickslip.simulate`)."""
     rtol: float = 1e-6
     """Relative tolerance."""
     atol: float = 1e-9
@@ -176,6 +183,7 @@ class Scene:
             dense_output=dense_output,
             max_step=run.max_step,
             max_steps=run.max_steps,
+            method=run.method,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -197,6 +205,12 @@ class Scene:
 
 
 # -- sources ------------------------------------------------------------------------------------
+
+#: Largest scene file read [bytes]. Scenes are data from possibly untrusted sources: a valid one
+#: is a few hundred bytes, and a bigger file is refused before it is read into memory.
+MAX_SCENE_BYTES = 1 << 20
+#: Deepest nesting of tables and arrays accepted (a valid scene nests two deep).
+MAX_SCENE_DEPTH = 32
 
 
 @dataclass(frozen=True)
@@ -240,12 +254,23 @@ def _packaged(name: str, requested_by: str | None) -> _Source:
 
 
 def _file(path: Path, label: str, requested_by: str | None) -> _Source:
+    # Read at most one byte more than the limit: a huge or endless file (a device, a log) is
+    # refused without being read into memory.
     try:
-        text = path.read_text("utf-8")
+        with path.open("rb") as f:
+            data = f.read(MAX_SCENE_BYTES + 1)
     except FileNotFoundError:
         raise SceneError(requested_by, f"scene file '{path}' does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
         raise SceneError(label, f"cannot read the scene file: {exc}") from None
+    if len(data) > MAX_SCENE_BYTES:
+        raise SceneError(
+            label, f"refused: larger than {MAX_SCENE_BYTES} bytes (a scene is a few hundred)"
+        )
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(label, f"cannot read the scene file: not UTF-8 ({exc})") from None
     return _Source(label, f"file:{path.resolve()}", text, path, path.parent)
 
 
@@ -288,11 +313,32 @@ def _merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _depth(value: object) -> int:
+    """Nesting depth of tables and arrays (a scalar is 0), counted without recursion and only
+    up to one past :data:`MAX_SCENE_DEPTH`."""
+    deepest = 0
+    stack: list[tuple[object, int]] = [(value, 0)]
+    while stack and deepest <= MAX_SCENE_DEPTH:
+        item, depth = stack.pop()
+        children = (
+            item.values() if isinstance(item, dict) else item if isinstance(item, list) else None
+        )
+        if children is not None:
+            deepest = max(deepest, depth + 1)
+            stack.extend((child, depth + 1) for child in children)
+    return deepest
+
+
 def _read(src: _Source) -> dict[str, Any]:
+    too_deep = f"refused: nested deeper than {MAX_SCENE_DEPTH} levels of tables and arrays"
     try:
         data = tomllib.loads(src.text)
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(src.label, f"invalid TOML: {exc}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise SceneError(src.label, too_deep) from None
+    if _depth(data) > MAX_SCENE_DEPTH:
+        raise SceneError(src.label, too_deep)
     check_file(src.label, data)
     return data
 

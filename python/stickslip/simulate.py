@@ -1,9 +1,10 @@
-"""``simulate``: one run of the model with the Rust Dormand-Prince 5(4) integrator."""
+"""``simulate``: one run of the model with the Rust integrators (DOPRI5, DOP853, RODAS)."""
 
 from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -13,12 +14,14 @@ from . import _core
 from .errors import (
     EventError,
     InitialStateError,
+    InputError,
     IntegrationError,
     NonFiniteError,
     OptionError,
     SingularConfigurationError,
     StepSizeError,
     StiffnessError,
+    StiffnessWarning,
     TimeSpanError,
     TooManyStepsError,
 )
@@ -45,12 +48,32 @@ _U64_MAX = 2**64 - 1
 _RTOL_FLOOR = 10 * float(np.finfo(float).eps)
 
 
+def _real_array(
+    value: object, what: str, error: type[InputError], expected: str
+) -> npt.NDArray[np.float64]:
+    """``value`` as a C-contiguous float64 array, else ``error`` naming ``what``.
+
+    Only integer and floating-point data is accepted: numpy would silently turn booleans into
+    0/1, dates into day counts, and drop the imaginary part of complex numbers (with a mere
+    warning), none of which is a state, a time or a tolerance.
+    """
+    try:
+        raw = np.asarray(value)
+        if raw.dtype.kind not in "iufO":
+            raise TypeError(f"got an array of dtype {raw.dtype}")
+        if raw.dtype.kind == "O" and any(
+            isinstance(v, bool | np.bool_ | complex | np.complexfloating | str | bytes)
+            for v in raw.flat
+        ):
+            raise TypeError("got booleans, complex numbers or strings")
+        return np.ascontiguousarray(raw, dtype=float)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise error(f"{what} must be {expected}: {exc}", what) from None
+
+
 def checked_state(y: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
     """``y`` as a C-contiguous float array of shape (16,), finite; else InitialStateError."""
-    try:
-        arr = np.ascontiguousarray(y, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InitialStateError(f"{what} must be an array of 16 numbers: {exc}", what) from None
+    arr = _real_array(y, what, InitialStateError, "an array of 16 real numbers")
     if arr.shape != (len(STATE_NAMES),):
         raise InitialStateError(f"{what} must have shape (16,), got {arr.shape}", what)
     bad = np.flatnonzero(~np.isfinite(arr))
@@ -74,20 +97,23 @@ def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
     return checked_state(y, what)
 
 
-def _positive(name: str, value: float | None, *, allow_inf: bool = False) -> None:
-    if value is None:
+def _positive(
+    name: str, value: float | None, *, allow_inf: bool = False, allow_none: bool = False
+) -> None:
+    if value is None and allow_none:
         return
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and value > 0
-    if ok and (allow_inf or math.isfinite(value)):
+    real = isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+    try:
+        v = float(value) if real and value is not None else math.nan
+    except (OverflowError, TypeError, ValueError):  # e.g. an integer beyond the float range
+        v = math.nan
+    if v > 0 and (allow_inf or math.isfinite(v)):
         return
     raise OptionError(f"{name} must be a positive number, got {value!r}", name)
 
 
 def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
-    try:
-        arr = np.atleast_1d(np.asarray(value, dtype=float))
-    except (TypeError, ValueError) as exc:
-        raise OptionError(f"{name} must be a number or 16 numbers: {exc}", name) from None
+    arr = np.atleast_1d(_real_array(value, name, OptionError, "a number or 16 numbers"))
     if arr.ndim != 1 or arr.size not in (1, len(STATE_NAMES)):
         raise OptionError(
             f"{name} must be a scalar or have 16 entries, got shape {arr.shape}", name
@@ -105,10 +131,7 @@ def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
 
 def _times(t_eval: npt.ArrayLike, t0: float, t1: float) -> npt.NDArray[np.float64]:
     """``t_eval`` as a contiguous 1-D array, checked with ``field="t_eval"`` in the errors."""
-    try:
-        te = np.ascontiguousarray(t_eval, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TimeSpanError(f"t_eval must be an array of times: {exc}", "t_eval") from None
+    te = _real_array(t_eval, "t_eval", TimeSpanError, "an array of times")
     if te.ndim != 1:
         raise TimeSpanError(f"t_eval must be 1-dimensional, got shape {te.shape}", "t_eval")
     lo, hi = min(t0, t1), max(t0, t1)
@@ -144,9 +167,12 @@ def simulate(
     stiffness_interval: int = 1000,
     stop_on_stiffness: bool = False,
     event_scan: int = 4,
+    friction: str = "tanh",
+    method: str = "dopri5",
+    warn_stiff: bool = True,
     raise_on_failure: bool = True,
 ) -> Solution:
-    """Integrates the paper's Eq. (1)-(5) with adaptive Dormand-Prince 5(4) (Hairer's DOPRI5).
+    """Integrates the paper's Eq. (1)-(5) with an adaptive method of Hairer's family.
 
     Parameters
     ----------
@@ -176,6 +202,27 @@ def simulate(
         Raise :class:`~stickslip.errors.StiffnessError` when the test fires.
     event_scan : int
         Sub-intervals per step on which events are sampled (more finds closer crossings).
+    friction : {"tanh", "switch"}
+        Friction law. ``"tanh"`` (default) is the paper's Eq. (3), ``sign(v_rel)`` regularised
+        by ``tanh(v_rel / eps)``. ``"switch"`` is the exact sign with event-driven stick, slip
+        and lift-off modes (``eps`` unused): a sticking block moves with the belt exactly while
+        the friction it needs stays within ``mu_st N``; the modes are in ``solution.modes``,
+        ``solution.transitions`` and the observables ``"stick1"``, ``"stick2"``.
+    method : {"dopri5", "dop853", "rodas", "auto"}
+        Integration method, each with the step control of Hairer's code, the same dense output,
+        events, statistics and errors. ``"dopri5"`` (default): Dormand-Prince 5(4), for moderate
+        accuracy. ``"dop853"``: Dormand-Prince 8(5,3), for tight tolerances (about half the
+        evaluations of DOPRI5 at ``rtol = 1e-10`` on the paper's Fig. 5 case). ``"rodas"``: the
+        L-stable Rosenbrock method of order 4 with the exact (dual-number) Jacobian, for stiff
+        runs such as the ``tanh`` model's stick phases (``nfev``, ``njev``, ``nlu`` count its
+        work). ``"auto"``: DOPRI5, continued by RODAS from the point where the stiffness test
+        finds it held back by stability (``solution.stats.switched_at``); for ``rtol <= 1e-9``
+        DOP853 throughout (there RODAS's order 4 would cost more steps than stiffness does).
+    warn_stiff : bool
+        If True (default), a run of an explicit method that was held back by stiffness (at
+        least 5% of its accepted steps limited by stability: ``solution.stats.stiff_spans``,
+        ``n_stiff_steps``) emits one :class:`~stickslip.errors.StiffnessWarning` naming the time
+        spans.
     raise_on_failure : bool
         If True (default), a numerical failure raises an
         :class:`~stickslip.errors.IntegrationError` carrying the time and the partial solution;
@@ -199,8 +246,10 @@ def simulate(
     if not isinstance(params, Params):
         raise OptionError(f"params must be a Params, got {type(params).__name__}", "params")
     try:
+        if isinstance(t_span, str | bytes) or any(isinstance(v, bool | np.bool_) for v in t_span):
+            raise TypeError
         t0, t1 = (float(v) for v in t_span)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise TimeSpanError(f"t_span must be two numbers, got {t_span!r}", "t_span") from None
     if not (math.isfinite(t0) and math.isfinite(t1)):
         raise TimeSpanError(f"t_span must be finite, got {(t0, t1)}", "t_span")
@@ -210,7 +259,7 @@ def simulate(
     rtol_l = _tolerance("rtol", rtol)
     atol_l = _tolerance("atol", atol)
     _positive("max_step", max_step, allow_inf=True)
-    _positive("first_step", first_step)
+    _positive("first_step", first_step, allow_none=True)
     for name, value, least in (
         ("max_steps", max_steps, 1),
         ("stiffness_interval", stiffness_interval, 0),
@@ -222,8 +271,24 @@ def simulate(
             raise OptionError(f"{name} must be at least {least}, got {value!r}", name)
         if value > _U64_MAX:
             raise OptionError(f"{name} must be at most 2**64 - 1, got {value!r}", name)
+    if not isinstance(friction, str) or friction not in _core.FRICTION_LAWS:
+        raise OptionError(
+            f"friction must be one of {', '.join(map(repr, _core.FRICTION_LAWS))}, "
+            f"got {friction!r}",
+            "friction",
+        )
+    if not isinstance(method, str) or method not in _core.METHODS:
+        raise OptionError(
+            f"method must be one of {', '.join(map(repr, _core.METHODS))}, got {method!r}",
+            "method",
+        )
     te = None if t_eval is None else _times(t_eval, t0, t1)
-    evs = tuple(events)
+    try:
+        evs = tuple(events)
+    except TypeError:
+        raise EventError(
+            f"events must be a sequence of stickslip.Event, got {events!r}", "events"
+        ) from None
     for i, ev in enumerate(evs):
         if not isinstance(ev, Event):
             raise EventError(
@@ -244,12 +309,54 @@ def simulate(
         stiffness_interval=int(stiffness_interval),
         stop_on_stiffness=bool(stop_on_stiffness),
         event_scan=int(event_scan),
+        friction=friction,
+        method=method,
     )
-    solution = Solution(raw, params, evs)
+    solution = Solution(raw, params, evs, friction)
     if raw["failure"] is not None and raise_on_failure:
         kind, t_fail = raw["failure"]
         raise _FAILURES.get(kind, IntegrationError)(solution.message, t_fail, solution)
+    if warn_stiff and raw["failure"] is None:
+        message = _stiffness_message(solution, friction, (t0, t1))
+        if message is not None:
+            warnings.warn(StiffnessWarning(message), stacklevel=2)
     return solution
+
+
+#: Spans listed by name in the stiffness warning; the rest are counted.
+_SPANS_SHOWN = 4
+#: Fraction of the accepted steps limited by stability from which a run counts as held back.
+_STIFF_FRACTION = 0.05
+
+
+def _stiffness_message(
+    solution: Solution, friction: str, t_span: tuple[float, float]
+) -> str | None:
+    """The text of the :class:`StiffnessWarning` for ``solution``, or None if it was not held
+    back by stiffness (no stiff span, or ``method="auto"`` handed it over to RODAS)."""
+    stats = solution.stats
+    spans = stats.stiff_spans
+    if not spans or stats.switched_at is not None:
+        return None
+    if stats.n_stiff_steps < _STIFF_FRACTION * stats.n_accepted:
+        return None
+    covered = sum(abs(b - a) for a, b in spans)
+    total = abs(t_span[1] - t_span[0])
+    shown = ", ".join(f"{a:.4g}-{b:.4g}" for a, b in spans[:_SPANS_SHOWN])
+    more = f" and {len(spans) - _SPANS_SHOWN} more" if len(spans) > _SPANS_SHOWN else ""
+    hints = [
+        'method="rodas" or "auto" (a stiff method: far fewer steps at moderate tolerances; '
+        "below rtol = 1e-8 or so its order 4 costs more than it saves)"
+    ]
+    if friction == "tanh" and "switch" in _core.FRICTION_LAWS:
+        hints.append('friction="switch" (exact friction, without the stiffness of tanh(v/eps))')
+    return (
+        f"{stats.method} was held back by stiffness in {len(spans)} time span(s) covering "
+        f"{covered:.4g} s of {total:.4g} s (t = {shown} s{more}): {stats.n_stiff_steps} of its "
+        f"{stats.n_accepted} accepted steps were limited by stability, not accuracy "
+        f"(solution.stats.stiff_spans, n_stiff_steps). Consider {' or '.join(hints)}; "
+        "warn_stiff=False silences this warning."
+    )
 
 
 def rhs(params: Params | None, y: npt.ArrayLike, t: float = 0.0) -> npt.NDArray[np.float64]:

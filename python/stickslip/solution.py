@@ -17,13 +17,16 @@ __all__ = ["STATE_NAMES", "Solution", "Stats"]
 #: The 16 state names: positions ``x1 theta1 phi1 dx1 x2 theta2 phi2 dx2``, then their rates.
 STATE_NAMES: tuple[str, ...] = tuple(_core.STATE_NAMES)
 _STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
+#: Quantities of a switch-model run that depend on its mode, not on the state alone.
+_MODE_QUANTITIES: tuple[str, ...] = tuple(_core.MODE_QUANTITY_NAMES)
 
 Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
 class Stats:
-    """Work counters of a run, as Hairer's ``dopri5.f`` reports them."""
+    """Work counters of a run, as Hairer's codes report them (``dopri5.f``, ``dop853.f``,
+    ``rodas.f``), and which method did the work."""
 
     n_rhs: int
     """Right-hand-side evaluations (``NFCN``)."""
@@ -39,6 +42,20 @@ class Stats:
     """Time of the first stiffness detection, if any."""
     n_switches: int
     """Restarts at a friction switch (a normal force ``N_i`` crossing zero, Eq. (2))."""
+    n_jac: int = 0
+    """Jacobian evaluations (``NJAC`` of ``rodas.f``; the exact dual-number Jacobian)."""
+    n_lu: int = 0
+    """LU decompositions of ``I/(h gamma) - J`` (``NDEC`` of ``rodas.f``)."""
+    n_stiff_steps: int = 0
+    """Accepted steps of an explicit method limited by stability (``|h lambda|`` beyond its
+    stability boundary, 3.25 for DOPRI5, 6.1 for DOP853) inside the stiff spans."""
+    stiff_spans: tuple[tuple[float, float], ...] = ()
+    """Time spans ``(t_start, t_end)`` in which the explicit method was held back by stiffness
+    (Hairer's test run on every step, with its hysteresis of 15 stiff and 6 non-stiff steps)."""
+    method: str = "dopri5"
+    """The method the run started with (``"auto"`` resolved to ``"dopri5"`` or ``"dop853"``)."""
+    switched_at: float | None = None
+    """With ``method="auto"``: the time from which RODAS took over, if it did."""
 
 
 class Solution:
@@ -56,7 +73,8 @@ class Solution:
         ``sol(t)`` evaluates the continuous solution (shape ``(16,)`` or ``(16, len(t))``)
         when ``dense_output=True`` was asked for.
     nfev, njev, nlu : int
-        Right-hand-side evaluations; Jacobian evaluations and LU decompositions (always 0).
+        Right-hand-side evaluations; Jacobian evaluations and LU decompositions (RODAS only;
+        0 for the explicit methods), as scipy's ``solve_ivp`` reports them.
     status : int
         ``0`` end reached, ``1`` terminal event, ``-1`` failure.
     message : str
@@ -69,9 +87,26 @@ class Solution:
         The parameters of the run.
     events : tuple of Event
         The events that were watched.
+    friction : {"tanh", "switch"}
+        The friction law of the run.
+    modes : list of (float, int)
+        ``friction="switch"`` only (else empty): the mode code of both blocks from each time on,
+        the initial mode first, then one entry per change. The code is ``b1 + 4 b2`` with the
+        block codes 0 slip+ (belt faster than the block), 1 slip-, 2 stick, 3 free (lifted off,
+        ``N_i <= 0``).
+    transitions : list of (float, int, str, str)
+        ``friction="switch"`` only (else empty): ``(t, block, from, to)`` for every change of
+        one block's mode (block 1 or 2; modes ``"slip+"``, ``"slip-"``, ``"stick"``,
+        ``"free"``), in time order.
     """
 
-    def __init__(self, raw: dict[str, Any], params: Params, events: tuple[Event, ...]) -> None:
+    def __init__(
+        self,
+        raw: dict[str, Any],
+        params: Params,
+        events: tuple[Event, ...],
+        friction: str = "tanh",
+    ) -> None:
         self.t: Array = raw["t"]
         # (n_points, 16) row-major from the core; the transpose is a view, not a copy.
         self.y: Array = raw["y"].T
@@ -79,14 +114,23 @@ class Solution:
         self.y_events: list[Array] = list(raw["y_events"])
         self.status: int = int(raw["status"])
         self.message: str = str(raw["message"])
-        self.stats = Stats(**raw["stats"])
+        stats = dict(raw["stats"])
+        stats["stiff_spans"] = tuple((float(a), float(b)) for a, b in stats.get("stiff_spans", ()))
+        self.stats = Stats(**stats)
         self.nfev: int = self.stats.n_rhs
-        self.njev: int = 0
-        self.nlu: int = 0
+        self.njev: int = self.stats.n_jac
+        self.nlu: int = self.stats.n_lu
         self.params = params
         self.events = events
         self.terminal_event: int | None = raw["terminal_event"]
         self.failure: tuple[str, float] | None = raw["failure"]
+        self.friction = friction
+        self.modes: list[tuple[float, int]] = [(float(t), int(c)) for t, c in raw["modes"]]
+        self.transitions: list[tuple[float, int, str, str]] = [
+            (float(t), int(b), str(a), str(z)) for t, b, a, z in raw["transitions"]
+        ]
+        # The mode code at each output time (switch model only), for mode-dependent observables.
+        self._mode_at_t: npt.NDArray[np.uint64] | None = raw["mode"]
         dense = raw["dense"]
         self._dense: _core.DenseSolution | None = dense
         self.sol: _DenseCall | None = _DenseCall(dense) if dense is not None else None
@@ -105,15 +149,25 @@ class Solution:
 
     def observable(self, name: str) -> Array:
         """A derived quantity (``"N1"``, ``"Ffr1"``, ``"v_rel1"``, ``"r1"``, ``"E_mech"``, ...)
-        evaluated by the Rust core at every output time; shape ``(n_points,)``."""
-        if name not in QUANTITY_NAMES:
+        evaluated by the Rust core at every output time; shape ``(n_points,)``.
+
+        With ``friction="switch"`` the friction forces and power are those of the mode at each
+        output time (at a switching time, the mode before the switch), and ``"stick1"``,
+        ``"stick2"`` are 1.0 while the block sticks, else 0.0.
+        """
+        known = (*QUANTITY_NAMES, *_MODE_QUANTITIES)
+        if name not in known:
             import difflib
 
-            close = difflib.get_close_matches(name, QUANTITY_NAMES, n=3)
+            close = difflib.get_close_matches(name, known, n=3)
             hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
             raise KeyError(f"unknown quantity '{name}'{hint}")
+        if name in _MODE_QUANTITIES and self._mode_at_t is None:
+            raise KeyError(
+                f"'{name}' exists only for friction='switch' (this run: {self.friction!r})"
+            )
         states = np.ascontiguousarray(self.y.T)
-        values: Array = _core.quantity(self.params.as_array(), name, states)
+        values: Array = _core.quantity(self.params.as_array(), name, states, self._mode_at_t)
         return values
 
     def __repr__(self) -> str:

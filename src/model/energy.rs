@@ -136,5 +136,11 @@ pub fn damper_power(p: &Params, y: &[f64]) -> f64 {
 /// opposes the motion.
 pub fn friction_power(p: &Params, y: &[f64]) -> f64 {
     let f = Forces::new(p, y);
-    f.Ffr1 * y[X1_DOT] + f.Ffr2 * y[X2_DOT]
+    friction_power_of(y, [f.Ffr1, f.Ffr2])
+}
+
+/// [`friction_power`] for given friction forces `[Ffr1, Ffr2]`, whatever law produced them (the
+/// event-driven model's depend on its mode).
+pub fn friction_power_of(y: &[f64], friction: [f64; 2]) -> f64 {
+    friction[0] * y[X1_DOT] + friction[1] * y[X2_DOT]
 }

@@ -177,6 +177,29 @@ fn pendulum<T: Real>(
     }
 }
 
+/// Kinetic friction coefficient of Section 1, `mu_k(v_rel) = mu_st / (1 + delta speed)`, where
+/// `speed` is `|v_rel|`.
+///
+/// Taking the speed as an argument lets the event-driven model pass `s v_rel` with the slip
+/// direction `s` fixed by its mode, which is `|v_rel|` wherever the mode is valid and, unlike
+/// `|v_rel|`, smooth across `v_rel = 0` (where the integrator's last stages may sample it).
+#[inline]
+pub fn kinetic_coefficient<T: Real>(speed: T, mu_st: f64, delta: f64) -> T {
+    T::constant(mu_st) / (speed * delta + 1.0)
+}
+
+/// Magnitude of the kinetic friction force, `N mu_k(speed) = N mu_st / (1 + delta speed)`, with
+/// `speed` as in [`kinetic_coefficient`].
+///
+/// Evaluated as `(N mu_st) / (1 + delta speed)`: the regularised law passes
+/// `N tanh(v_rel / eps)` as `N`, which keeps the rounding of Eq. (3) as first written (the
+/// regression tests pin the bits), and the event-driven law in slip gives the same bits
+/// wherever `tanh` has saturated to 1.
+#[inline]
+pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) -> T {
+    normal * mu_st / (speed * delta + 1.0)
+}
+
 /// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`.
 ///
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
@@ -185,10 +208,30 @@ fn pendulum<T: Real>(
 #[inline]
 fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, eps: f64) -> T {
     if n.value() > 0.0 {
-        n * (v_rel / eps).tanh() * mu_st / (v_rel.abs() * delta + 1.0)
+        kinetic_friction(n * (v_rel / eps).tanh(), v_rel.abs(), mu_st, delta)
     } else {
         T::constant(0.0)
     }
+}
+
+/// Coupling force between the blocks, `P = k (x2 - x1) + c (x2_dot - x1_dot)`.
+#[inline]
+fn coupling<T: Real>(p: &Params, y: &[T]) -> T {
+    (y[X2] - y[X1]) * p.k + (y[X2_DOT] - y[X1_DOT]) * p.c
+}
+
+/// Horizontal force of element `k1x, c1x`, `P1x = k1x (l1y theta1 + x1) + c1x (l1y theta1_dot +
+/// x1_dot)`.
+#[inline]
+fn p_1x<T: Real>(p: &Params, y: &[T]) -> T {
+    (y[THETA1] * p.l1y + y[X1]) * p.k1x + (y[THETA1_DOT] * p.l1y + y[X1_DOT]) * p.c1x
+}
+
+/// Horizontal force of element `k2x, c2x` (mirrored sign of `x2`), `P2x = k2x (l2y theta2 - x2) +
+/// c2x (l2y theta2_dot - x2_dot)`.
+#[inline]
+fn p_2x<T: Real>(p: &Params, y: &[T]) -> T {
+    (y[THETA2] * p.l2y - y[X2]) * p.k2x + (y[THETA2_DOT] * p.l2y - y[X2_DOT]) * p.c2x
 }
 
 /// Vertical force of element `k_iy, c_iy`, `P_iy = k_iy l_ix theta_i + c_iy l_ix theta_i_dot`.
@@ -198,13 +241,29 @@ fn p_y<T: Real>(kiy: f64, ciy: f64, lix: f64, theta: T, theta_dot: T) -> T {
 }
 
 impl<T: Real> Forces<T> {
-    /// Evaluates every term at the state `y` (layout of [`crate::model::state`]).
+    /// Evaluates every term at the state `y` (layout of [`crate::model::state`]), with the
+    /// friction forces of the paper's regularised law, Eq. (3).
     ///
     /// # Panics
     ///
     /// If `y` has fewer than 16 components.
     #[inline]
     pub fn new(p: &Params, y: &[T]) -> Forces<T> {
+        let mut f = Self::frictionless(p, y);
+        f.Ffr1 = friction(f.N1, f.v_rel1, p.mu1_st, p.delta1, p.eps);
+        f.Ffr2 = friction(f.N2, f.v_rel2, p.mu2_st, p.delta2, p.eps);
+        f
+    }
+
+    /// Every term except friction, which is left at zero (`Ffr1 = Ffr2 = 0`): the part of the
+    /// model that does not depend on the friction law, shared by the regularised law of
+    /// [`Forces::new`] and the event-driven one of [`crate::model::switch_friction`].
+    ///
+    /// # Panics
+    ///
+    /// If `y` has fewer than 16 components.
+    #[inline]
+    pub fn frictionless(p: &Params, y: &[T]) -> Forces<T> {
         let y = &y[..super::state::N_STATES];
         let pen1 = pendulum(
             y[X1], y[PHI1], y[DX1], y[DX1_DOT], p.l10, p.kp1, p.cp1, p.L1, p.kappa1,
@@ -212,9 +271,9 @@ impl<T: Real> Forces<T> {
         let pen2 = pendulum(
             y[X2], y[PHI2], y[DX2], y[DX2_DOT], p.l20, p.kp2, p.cp2, p.L2, p.kappa2,
         );
-        let coupling = (y[X2] - y[X1]) * p.k + (y[X2_DOT] - y[X1_DOT]) * p.c;
-        let p1x = (y[THETA1] * p.l1y + y[X1]) * p.k1x + (y[THETA1_DOT] * p.l1y + y[X1_DOT]) * p.c1x;
-        let p2x = (y[THETA2] * p.l2y - y[X2]) * p.k2x + (y[THETA2_DOT] * p.l2y - y[X2_DOT]) * p.c2x;
+        let coupling = coupling(p, y);
+        let p1x = p_1x(p, y);
+        let p2x = p_2x(p, y);
         let p1y = p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]);
         let p2y = p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]);
         // The vertical equation of Eq. (1) with the belt holding y_i = 0 gives the normal force.
@@ -258,9 +317,19 @@ impl<T: Real> Forces<T> {
             N2: n2,
             v_rel1,
             v_rel2,
-            Ffr1: friction(n1, v_rel1, p.mu1_st, p.delta1, p.eps),
-            Ffr2: friction(n2, v_rel2, p.mu2_st, p.delta2, p.eps),
+            Ffr1: T::constant(0.0),
+            Ffr2: T::constant(0.0),
         }
+    }
+
+    /// The horizontal forces on the blocks from everything but the belt, Eq. (1):
+    /// `[P - P1x + Q1x, -P + P2x + Q2x]`, so that `M_i x_i'' = H_i + Ffr_i`.
+    ///
+    /// `-H_i` is the friction force that would hold block `i` at the belt's speed
+    /// (`x_i'' = 0`), the quantity the stick condition compares with `mu_st N_i`.
+    #[inline]
+    pub fn block_forces(&self) -> [T; 2] {
+        [self.P - self.P1x + self.Q1x, -self.P + self.P2x + self.Q2x]
     }
 }
 
@@ -278,5 +347,41 @@ pub fn normal_forces(p: &Params, y: &[f64]) -> [f64; 2] {
     [
         p.M1 * p.g + p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]) + q1y,
         p.M2 * p.g + p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]) + q2y,
+    ]
+}
+
+/// Normal force `N_i` and non-friction horizontal force `H_i` (see [`Forces::block_forces`]) on
+/// one block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockLoad {
+    /// Normal force `N_i = M_i g + P_iy + Q_iy` (N).
+    pub normal: f64,
+    /// Horizontal force without friction, `H_1 = P - P1x + Q1x`, `H_2 = -P + P2x + Q2x` (N).
+    pub horizontal: f64,
+}
+
+/// The normal and horizontal loads of both blocks, the same values as [`Forces::frictionless`]
+/// gives but without the bob geometry and repelling forces: the event-driven model evaluates
+/// its stick conditions from these at every step.
+///
+/// # Panics
+///
+/// If `y` has fewer than 16 components.
+#[inline]
+pub fn block_loads(p: &Params, y: &[f64]) -> [BlockLoad; 2] {
+    let (sin1, cos1) = y[PHI1].sin_cos();
+    let (sin2, cos2) = y[PHI2].sin_cos();
+    let t1 = tension(p.kp1, p.cp1, y[DX1], y[DX1_DOT]);
+    let t2 = tension(p.kp2, p.cp2, y[DX2], y[DX2_DOT]);
+    let coupling = coupling(p, y);
+    [
+        BlockLoad {
+            normal: p.M1 * p.g + p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]) + t1 * cos1,
+            horizontal: coupling - p_1x(p, y) + t1 * sin1,
+        },
+        BlockLoad {
+            normal: p.M2 * p.g + p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]) + t2 * cos2,
+            horizontal: -coupling + p_2x(p, y) + t2 * sin2,
+        },
     ]
 }

@@ -12,7 +12,9 @@
 //!   [`pose`] labels of the pendulums;
 //! * [`energy`]: mechanical energy, damper and friction powers (the energy balance);
 //! * [`observables`]: named derived quantities for output and analysis;
-//! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`].
+//! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`];
+//! * [`switch_friction`], [`mode`]: [`SwitchFriction`], the model with exact (event-driven)
+//!   stick-slip friction instead of Eq. (3)'s `tanh`, and its discrete modes.
 //!
 //! This module is pure Rust; the Python binding only converts and calls.
 
@@ -24,6 +26,7 @@ pub mod energy;
 pub mod equilibrium;
 pub mod forces;
 pub mod jacobian;
+pub mod mode;
 pub mod observables;
 pub mod params;
 pub mod pose;
@@ -32,18 +35,23 @@ pub mod rhs;
 pub mod search;
 pub mod state;
 pub mod stick_slip;
+pub mod switch_friction;
 
 pub use dual::Dual;
 pub use equilibrium::{refine, EquilibriumError, NewtonOptions, Stability};
-pub use forces::{normal_forces, Forces};
+pub use forces::{
+    block_loads, kinetic_coefficient, kinetic_friction, normal_forces, BlockLoad, Forces,
+};
 pub use jacobian::{jacobian, rhs_and_jacobian, static_jacobian};
+pub use mode::{transitions, BlockMode, Mode, Transition, BLOCK_MODE_NAMES};
 pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
 pub use params::{
     param_doc, ParamDoc, ParamError, ParamKind, Params, N_PARAMS, PARAM_DOCS, PARAM_NAMES,
 };
 pub use pose::{Pose, PoseKind};
 pub use real::Real;
-pub use rhs::{rhs, rhs_generic};
+pub use rhs::{rhs, rhs_generic, rhs_given_blocks};
 pub use search::{find_equilibria, Equilibrium, SearchError, SearchOptions};
 pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};
-pub use stick_slip::{StickSlip, SINGULAR_FRACTION};
+pub use stick_slip::{admissible, StickSlip, SINGULAR_FRACTION};
+pub use switch_friction::SwitchFriction;

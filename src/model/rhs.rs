@@ -54,16 +54,32 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline]
 pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
+    let f = Forces::new(p, y);
+    // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
+    let [h1, h2] = f.block_forces();
+    let x_dd = [(h1 + f.Ffr1) / p.M1, (h2 + f.Ffr2) / p.M2];
+    rhs_given_blocks(p, y, &f, x_dd, dydt);
+}
+
+/// The rest of the right-hand side once the block accelerations `x_dd = [x1'', x2'']` are known:
+/// velocities, pressing bodies and pendulums of Eq. (1), which see the blocks' motion through
+/// `x_i''` only.
+///
+/// The friction law enters Eq. (1) only through the block accelerations, so both the regularised
+/// law ([`rhs_generic`]) and the event-driven one (where a sticking block has `x_i'' = 0`,
+/// [`crate::model::switch_friction`]) end here; `f` holds the forces at `y`.
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline]
+pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2], dydt: &mut [T]) {
     // Slicing once lets the compiler drop the bounds checks on the constant indices below.
     let y = &y[..N_STATES];
     let dydt = &mut dydt[..N_STATES];
-    let f = Forces::new(p, y);
+    let [x1_dd, x2_dd] = x_dd;
 
     dydt[..N_DOF].copy_from_slice(&y[N_DOF..]);
-
-    // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
-    let x1_dd = (f.P - f.P1x + f.Q1x + f.Ffr1) / p.M1;
-    let x2_dd = (-f.P + f.P2x + f.Q2x + f.Ffr2) / p.M2;
 
     // Eq. (1), pressing bodies: B_i theta_i'' + c_i theta_i' + k_i theta_i = -l_iy P_ix - l_ix P_iy.
     let theta1_dd =

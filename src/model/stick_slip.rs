@@ -8,6 +8,7 @@
 //! diverges) ends the run with a message instead of NaNs.
 
 use super::forces::normal_forces;
+use super::jacobian::jacobian;
 use super::params::{ParamError, Params};
 use super::rhs::rhs;
 use super::state::{DX1, DX2, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
@@ -64,41 +65,66 @@ impl System for StickSlip {
         out[..2].copy_from_slice(&normal_forces(&self.params, y));
     }
 
-    fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
-        // The time is not repeated here: the integrator's failure message states it.
-        let p = &self.params;
-        // Non-finite values first: every comparison below would be false for NaN.
-        if let Some((i, v)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            let name = STATE_NAMES.get(i).copied().unwrap_or("?");
-            return Err(format!("state component {name} became non-finite ({v})"));
+    /// The exact Jacobian of Eq. (1) by dual numbers ([`crate::model::jacobian()`]), for the
+    /// stiff method.
+    fn jacobian(&self, _t: f64, y: &[f64], jac: &mut [f64]) -> bool {
+        let Ok(y) = <&[f64; N_STATES]>::try_from(y) else {
+            return false;
+        };
+        let mut rows = [[0.0; N_STATES]; N_STATES];
+        jacobian(&self.params, y, &mut rows);
+        for (dst, row) in jac.chunks_exact_mut(N_STATES).zip(&rows) {
+            dst.copy_from_slice(row);
         }
-        let springs = [(1, p.l10, y[DX1]), (2, p.l20, y[DX2])];
-        for (i, l0, dx) in springs {
-            let length = l0 + dx;
-            if length <= SINGULAR_FRACTION * l0 {
-                return Err(format!(
-                    "pendulum {i} spring length l{i}0 + dx{i} = {length:e} m reached zero"
-                ));
-            }
-        }
-        // Called after every accepted step: compute only the two distances r_i of Eq. (5), not
-        // the full set of forces, and only where a repelling body acts at all.
-        let bobs = [
-            (1, p.kappa1, y[X1], y[PHI1], p.l10 + y[DX1], p.L1),
-            (2, p.kappa2, y[X2], y[PHI2], p.l20 + y[DX2], p.L2),
-        ];
-        for (i, kappa, x, phi, rho, depth) in bobs {
-            if kappa == 0.0 {
-                continue;
-            }
-            let (sin, cos) = phi.sin_cos();
-            let r = (x + rho * sin).hypot(depth - rho * cos);
-            if r <= SINGULAR_FRACTION * depth {
-                return Err(format!(
-                    "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa})"
-                ));
-            }
-        }
-        Ok(())
+        true
     }
+
+    /// Zero: the model is autonomous (the belt moves at constant speed).
+    fn time_derivative(&self, _t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt.fill(0.0);
+        true
+    }
+
+    fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
+        admissible(&self.params, y)
+    }
+}
+
+/// Whether `y` is a state where Eq. (1)-(5) are defined, whatever the friction law: finite, both
+/// pendulum springs of non-zero length, and no bob on its repelling body. `Err` describes the
+/// singularity (the time is not repeated: the integrator's failure message states it).
+pub fn admissible(p: &Params, y: &[f64]) -> Result<(), String> {
+    // Non-finite values first: every comparison below would be false for NaN.
+    if let Some((i, v)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        let name = STATE_NAMES.get(i).copied().unwrap_or("?");
+        return Err(format!("state component {name} became non-finite ({v})"));
+    }
+    let springs = [(1, p.l10, y[DX1]), (2, p.l20, y[DX2])];
+    for (i, l0, dx) in springs {
+        let length = l0 + dx;
+        if length <= SINGULAR_FRACTION * l0 {
+            return Err(format!(
+                "pendulum {i} spring length l{i}0 + dx{i} = {length:e} m reached zero"
+            ));
+        }
+    }
+    // Called after every accepted step: compute only the two distances r_i of Eq. (5), not
+    // the full set of forces, and only where a repelling body acts at all.
+    let bobs = [
+        (1, p.kappa1, y[X1], y[PHI1], p.l10 + y[DX1], p.L1),
+        (2, p.kappa2, y[X2], y[PHI2], p.l20 + y[DX2], p.L2),
+    ];
+    for (i, kappa, x, phi, rho, depth) in bobs {
+        if kappa == 0.0 {
+            continue;
+        }
+        let (sin, cos) = phi.sin_cos();
+        let r = (x + rho * sin).hypot(depth - rho * cos);
+        if r <= SINGULAR_FRACTION * depth {
+            return Err(format!(
+                "bob {i} reached its repelling body (r{i} = {r:e} m, kappa{i} = {kappa})"
+            ));
+        }
+    }
+    Ok(())
 }

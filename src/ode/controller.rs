@@ -20,6 +20,16 @@ pub enum Decision {
     },
 }
 
+/// A step-size controller: judges each attempted step by its error norm and proposes the next
+/// step. The methods of the family differ here (`dopri5.f` and `dop853.f` use the PI control
+/// below, `rodas.f` Gustafsson's predictive control), the driver does not.
+pub trait Control {
+    /// Judges a step of size `h` (signed) whose error norm is `err` (`1` is the tolerance).
+    fn decide(&mut self, err: f64, h: f64) -> Decision;
+    /// Forgets the step history, as after a restart at a discontinuity of the right-hand side.
+    fn reset(&mut self);
+}
+
 /// State of the PI controller across steps.
 #[derive(Debug, Clone)]
 pub struct PiController {
@@ -40,14 +50,28 @@ impl PiController {
     /// Floor of `facold`, `dopri5.f`'s `1.0D-4`: keeps `facold^beta` finite after an exact step.
     const FACOLD_FLOOR: f64 = 1e-4;
 
-    /// A controller for a method whose error estimator has order `error_order`.
+    /// A controller for a method whose error estimator has order `error_order`, with
+    /// `dopri5.f`'s exponent `expo1 = 1/(q+1) - 0.75 beta`.
     pub fn new(safety: f64, min_factor: f64, max_factor: f64, beta: f64, error_order: u32) -> Self {
+        let expo1 = 1.0 / (error_order as f64 + 1.0) - 0.75 * beta;
+        Self::with_exponent(safety, min_factor, max_factor, beta, expo1)
+    }
+
+    /// A controller with the exponent `expo1` given directly (`dop853.f` uses
+    /// `expo1 = 1/8 - 0.2 beta`).
+    pub fn with_exponent(
+        safety: f64,
+        min_factor: f64,
+        max_factor: f64,
+        beta: f64,
+        expo1: f64,
+    ) -> Self {
         Self {
             safety,
             facc1: 1.0 / min_factor,
             facc2: 1.0 / max_factor,
             beta,
-            expo1: 1.0 / (error_order as f64 + 1.0) - 0.75 * beta,
+            expo1,
             facold: Self::FACOLD_FLOOR,
             rejected: false,
         }
@@ -88,5 +112,15 @@ impl PiController {
     pub fn reset(&mut self) {
         self.facold = Self::FACOLD_FLOOR;
         self.rejected = false;
+    }
+}
+
+impl Control for PiController {
+    #[inline]
+    fn decide(&mut self, err: f64, h: f64) -> Decision {
+        PiController::decide(self, err, h)
+    }
+    fn reset(&mut self) {
+        PiController::reset(self);
     }
 }

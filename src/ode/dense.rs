@@ -1,5 +1,6 @@
 //! Dense output: the order-4 continuous extension of DOPRI5 on one step (`DenseSegment`), and the
-//! piecewise interpolant of a whole run (`DenseOutput`).
+//! piecewise interpolant of a whole run (`DenseOutput`), whose segments may come from any method
+//! of the family (each tagged with its [`DenseKind`]; a `method = auto` run mixes two kinds).
 //!
 //! The polynomial is stored in `dopri5.f`'s `CONTD5` form: with `s = (t - t0)/h` and `s1 = 1 - s`,
 //! `y(t) = r1 + s (r2 + s1 (r3 + s (r4 + s1 r5)))`, where `r1 = y0`, `r2 = y1 - y0`,
@@ -7,6 +8,7 @@
 //! lifts it to order 4 (Shampine 1986; HNW I, Sec. II.6). Events are located on this polynomial,
 //! never by re-integrating (as in scipy's `_ivp`).
 
+use super::interpolant::{DenseKind, Interpolant};
 use super::step::StepWork;
 use super::tableau::Tableau;
 
@@ -77,6 +79,29 @@ impl DenseSegment {
     }
 }
 
+impl Interpolant for DenseSegment {
+    #[inline]
+    fn t0(&self) -> f64 {
+        self.t0
+    }
+    #[inline]
+    fn h(&self) -> f64 {
+        self.h
+    }
+    #[inline]
+    fn kind(&self) -> DenseKind {
+        DenseKind::Dopri5
+    }
+    #[inline]
+    fn coeffs(&self) -> &[f64] {
+        &self.r
+    }
+    #[inline]
+    fn eval_theta(&self, s: f64, out: &mut [f64]) {
+        contd5(&self.r, s, out);
+    }
+}
+
 /// The continuous solution of a whole run: the interpolants of all accepted steps, each valid on
 /// `[t0, t_end]` of its step (shorter than the step where the run restarted at a switch).
 #[derive(Debug, Clone, Default)]
@@ -88,8 +113,12 @@ pub struct DenseOutput {
     t_end: Vec<f64>,
     /// Step size of each segment.
     h: Vec<f64>,
-    /// Coefficients of all segments, `N_COEFFS * n` per segment.
+    /// Coefficients of all segments, `kind.n_coeffs() * n` per segment.
     r: Vec<f64>,
+    /// The continuous extension of each segment.
+    kinds: Vec<DenseKind>,
+    /// Where each segment's coefficients start in `r`.
+    offsets: Vec<usize>,
 }
 
 impl DenseOutput {
@@ -102,11 +131,13 @@ impl DenseOutput {
     }
 
     /// Appends a segment valid from its start to `t_end`.
-    pub fn push(&mut self, seg: &DenseSegment, t_end: f64) {
-        self.t_start.push(seg.t0);
+    pub fn push<I: Interpolant + ?Sized>(&mut self, seg: &I, t_end: f64) {
+        self.t_start.push(seg.t0());
         self.t_end.push(t_end);
-        self.h.push(seg.h);
-        self.r.extend_from_slice(&seg.r);
+        self.h.push(seg.h());
+        self.kinds.push(seg.kind());
+        self.offsets.push(self.r.len());
+        self.r.extend_from_slice(seg.coeffs());
     }
 
     /// Number of segments.
@@ -150,22 +181,26 @@ impl DenseOutput {
             self.t_end.partition_point(|&e| e > t)
         }
         .min(self.len() - 1);
-        let n = self.n;
         let s = (t - self.t_start[idx]) / self.h[idx];
-        contd5(
-            &self.r[idx * N_COEFFS * n..(idx + 1) * N_COEFFS * n],
-            s,
-            out,
-        );
+        let kind = self.kinds[idx];
+        let start = self.offsets[idx];
+        kind.eval(&self.r[start..start + kind.n_coeffs() * self.n], s, out);
         Some(())
     }
 
-    /// Segment starts, ends, signed steps and flat coefficients, for serialisation.
+    /// Segment starts, ends, signed steps and flat coefficients, for serialisation (with
+    /// [`DenseOutput::kinds`]).
     pub fn parts(&self) -> (&[f64], &[f64], &[f64], &[f64]) {
         (&self.t_start, &self.t_end, &self.h, &self.r)
     }
 
-    /// Rebuilds an interpolant from [`DenseOutput::parts`]; `None` if the lengths disagree.
+    /// The continuous extension of each segment.
+    pub fn kinds(&self) -> &[DenseKind] {
+        &self.kinds
+    }
+
+    /// Rebuilds an all-DOPRI5 interpolant from [`DenseOutput::parts`]; `None` if the lengths
+    /// disagree.
     pub fn from_parts(
         n: usize,
         t_start: Vec<f64>,
@@ -173,9 +208,31 @@ impl DenseOutput {
         h: Vec<f64>,
         r: Vec<f64>,
     ) -> Option<Self> {
+        let kinds = vec![DenseKind::Dopri5; h.len()];
+        Self::from_parts_with_kinds(n, t_start, t_end, h, r, kinds)
+    }
+
+    /// Rebuilds an interpolant from [`DenseOutput::parts`] and [`DenseOutput::kinds`]; `None`
+    /// if the lengths disagree.
+    pub fn from_parts_with_kinds(
+        n: usize,
+        t_start: Vec<f64>,
+        t_end: Vec<f64>,
+        h: Vec<f64>,
+        r: Vec<f64>,
+        kinds: Vec<DenseKind>,
+    ) -> Option<Self> {
         let m = h.len();
-        let expected = m.checked_mul(N_COEFFS)?.checked_mul(n)?;
-        if n == 0 || t_start.len() != m || t_end.len() != m || r.len() != expected {
+        if n == 0 || t_start.len() != m || t_end.len() != m || kinds.len() != m {
+            return None;
+        }
+        let mut offsets = Vec::with_capacity(m);
+        let mut total = 0usize;
+        for kind in &kinds {
+            offsets.push(total);
+            total = total.checked_add(kind.n_coeffs().checked_mul(n)?)?;
+        }
+        if r.len() != total {
             return None;
         }
         Some(Self {
@@ -184,6 +241,8 @@ impl DenseOutput {
             t_end,
             h,
             r,
+            kinds,
+            offsets,
         })
     }
 }
@@ -191,7 +250,7 @@ impl DenseOutput {
 /// Evaluates one segment's polynomial (coefficients `r`, `N_COEFFS` blocks of `out.len()`) at the
 /// step fraction `s`, in the nested form of `dopri5.f`'s `CONTD5`.
 #[inline]
-fn contd5(r: &[f64], s: f64, out: &mut [f64]) {
+pub(crate) fn contd5(r: &[f64], s: f64, out: &mut [f64]) {
     let n = out.len();
     let s1 = 1.0 - s;
     for (i, o) in out.iter_mut().enumerate() {

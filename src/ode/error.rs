@@ -42,7 +42,7 @@ pub enum InputError {
     #[error("t_eval {0}")]
     BadTimes(String),
     /// The initial state is not admissible for the system.
-    #[error("initial state is not admissible: {0}")]
+    #[error("y0 is not an admissible initial state: {0}")]
     InitialState(String),
 }
 

@@ -7,7 +7,7 @@
 //! system's switching functions (HNW I, Sec. II.6; scipy `_ivp`'s `find_active_events` and
 //! `solve_event_equation`, which also root-find on the interpolant).
 
-use super::dense::DenseSegment;
+use super::interpolant::Interpolant;
 use super::root::{illinois, Bracket};
 use super::system::System;
 
@@ -186,10 +186,10 @@ impl Scanner {
     /// used instead of the interpolant so that consecutive steps see identical boundary values.
     /// `theta_tol` is the bracket width to reach.
     #[allow(clippy::too_many_arguments)]
-    pub fn scan<F: Surfaces + ?Sized>(
+    pub fn scan<F: Surfaces + ?Sized, I: Interpolant + ?Sized>(
         &mut self,
         surf: &F,
-        seg: &DenseSegment,
+        seg: &I,
         g_start: &[f64],
         theta_max: f64,
         y_max: Option<&[f64]>,
@@ -213,7 +213,7 @@ impl Scanner {
                 (true, Some(y)) => self.y.copy_from_slice(y),
                 _ => seg.eval_theta(theta_b, &mut self.y),
             }
-            surf.eval_all(seg.t0 + theta_b * seg.h, &self.y, &mut self.g_b);
+            surf.eval_all(seg.t0() + theta_b * seg.h(), &self.y, &mut self.g_b);
             for i in 0..m {
                 let (a, b) = (self.g_a[i], self.g_b[i]);
                 if !surf.direction(i).crosses(a, b) {
@@ -222,7 +222,7 @@ impl Scanner {
                 let (y_root, scratch) = (&mut self.y_root, &mut self.scratch);
                 let g = |th: f64| {
                     seg.eval_theta(th, y_root);
-                    surf.eval_one(i, seg.t0 + th * seg.h, y_root, scratch)
+                    surf.eval_one(i, seg.t0() + th * seg.h(), y_root, scratch)
                 };
                 let bracket = illinois(g, theta_a, theta_b, a, b, theta_tol);
                 let sign = if b > a { 1 } else { -1 };

@@ -1,27 +1,42 @@
-//! A generic adaptive Dormand-Prince 5(4) integrator with dense output, events and restarts at
-//! switching surfaces, after Hairer's `dopri5.f` (Hairer, Norsett & Wanner, *Solving Ordinary
-//! Differential Equations I*, 2nd ed., Springer 1993, Sec. II.4-II.6). It knows nothing of the
-//! paper's model: anything implementing [`System`] can be integrated.
+//! A generic family of adaptive integrators with dense output, events and restarts at switching
+//! surfaces, after Hairer's codes (Hairer, Norsett & Wanner, *Solving Ordinary Differential
+//! Equations I*, 2nd ed., Springer 1993, Sec. II.4-II.10; Hairer & Wanner, *... II*, 2nd ed.,
+//! Springer 1996, Sec. IV.7, VI.4): Dormand-Prince 5(4) (`dopri5.f`, the default), Dormand-Prince
+//! 8(5,3) (`dop853.f`), the Rosenbrock method RODAS (`rodas.f`) for stiff problems, and an
+//! automatic choice among them ([`Method`]). It knows nothing of the paper's model: anything
+//! implementing [`System`] can be integrated.
 
 pub mod controller;
 pub mod dense;
+pub mod dop853;
 pub mod dopri5;
+mod driver;
 pub mod error;
 pub mod events;
 pub mod hinit;
+mod input;
+pub mod interpolant;
+pub mod method;
 pub mod options;
+mod phases;
+pub mod rodas;
 pub mod root;
 pub mod solution;
 pub mod stats;
 pub mod step;
+mod step_end;
+mod stepper;
+pub mod stiff_spans;
 pub mod stiffness;
 pub mod system;
 pub mod tableau;
 
 pub use dense::{DenseOutput, DenseSegment};
-pub use dopri5::{solve, Interrupt};
+pub use driver::{solve, Interrupt};
 pub use error::{Failure, FailureKind, InputError, OptionsError};
 pub use events::{Direction, Event};
+pub use interpolant::{DenseKind, Interpolant};
+pub use method::Method;
 pub use options::Options;
 pub use solution::{EventRecord, Output, Solution, Status};
 pub use stats::Stats;

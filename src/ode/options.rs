@@ -1,13 +1,20 @@
 //! Integrator options, with the defaults and valid ranges of the header of Hairer's `dopri5.f`.
 //!
 //! Each field names the `WORK`/`IWORK` slot of `dopri5.f` it corresponds to, so that a run here and
-//! a run of the reference code with the same settings are comparable step for step.
+//! a run of the reference code with the same settings are comparable step for step. The other
+//! methods' reference codes have other step-control defaults (`dop853.f`: step ratio in
+//! `[0.333, 6]`, `beta = 0`; `rodas.f`: `[0.2, 6]`); [`Options::for_method`] gives them.
 
 use super::error::OptionsError;
+use super::method::Method;
 
-/// Options of the Dormand-Prince driver. `Options::default()` is `dopri5.f` with `ITOL = 0`.
+/// Options of the driver. `Options::default()` is `dopri5.f` with `ITOL = 0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
+    /// The integration method. Default [`Method::Dopri5`]. The step-control fields below are
+    /// used as given; with [`Method::Auto`] each phase uses its own method's reference values
+    /// (those of [`Options::for_method`]) instead.
+    pub method: Method,
     /// Relative tolerance `RTOL`; scalar (length 1) or one per component. Default `1e-6`.
     pub rtol: Vec<f64>,
     /// Absolute tolerance `ATOL`; scalar (length 1) or one per component. Default `1e-9`.
@@ -44,6 +51,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Self {
+            method: Method::Dopri5,
             rtol: vec![1e-6],
             atol: vec![1e-9],
             uround: 2.3e-16,
@@ -62,6 +70,47 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The defaults of `method`'s reference code: `Options::default()` for DOPRI5, `dop853.f`'s
+    /// step control (safety 0.9, step ratio in `[0.333, 6]`, `beta = 0`) for DOP853, `rodas.f`'s
+    /// (safety 0.9, step ratio in `[0.2, 6]`; `beta` is unused, RODAS has Gustafsson's
+    /// predictive control) for RODAS, and DOPRI5's for [`Method::Auto`] (which replaces them per
+    /// phase).
+    pub fn for_method(method: Method) -> Self {
+        let base = Self {
+            method,
+            ..Self::default()
+        };
+        match method {
+            Method::Dopri5 | Method::Auto => base,
+            Method::Dop853 => Self {
+                min_factor: 0.333,
+                max_factor: 6.0,
+                beta: 0.0,
+                ..base
+            },
+            Method::Rodas => Self {
+                min_factor: 0.2,
+                max_factor: 6.0,
+                beta: 0.0,
+                ..base
+            },
+        }
+    }
+
+    /// These options with the step-control fields (`safety`, `min_factor`, `max_factor`,
+    /// `beta`) of `method`'s reference code, everything else kept.
+    pub fn with_step_control_of(&self, method: Method) -> Self {
+        let reference = Self::for_method(method);
+        Self {
+            method,
+            safety: reference.safety,
+            min_factor: reference.min_factor,
+            max_factor: reference.max_factor,
+            beta: reference.beta,
+            ..self.clone()
+        }
+    }
+
     /// Checks every option against the ranges of `dopri5.f`'s header; `n` is the dimension.
     pub fn validate(&self, n: usize) -> Result<(), OptionsError> {
         let bad = |field: &'static str, message: String| Err(OptionsError { field, message });

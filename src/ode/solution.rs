@@ -48,6 +48,9 @@ pub struct Solution {
     pub stats: Stats,
     /// The continuous solution, when it was asked for.
     pub dense: Option<DenseOutput>,
+    /// Time spans `(t_start, t_end)` in which an explicit method's step was limited by stability
+    /// (see [`crate::ode::stiff_spans`]); empty for RODAS and when the stiffness test is off.
+    pub stiff_spans: Vec<(f64, f64)>,
     /// The discrete mode of a hybrid system ([`crate::ode::System::mode`]) from each time on:
     /// `(t0, initial mode)` first, then one entry per change.
     pub modes: Vec<(f64, u64)>,

@@ -1,7 +1,9 @@
-//! Counters of one integration, as `dopri5.f` reports them in `IWORK(17..20)`, plus the stiffness
-//! test's verdicts.
+//! Counters of one integration, as `dopri5.f` reports them in `IWORK(17..20)` (and `rodas.f` in
+//! `IWORK(14..20)`), plus the stiffness test's verdicts and which method did the work.
 
 use std::fmt;
+
+use super::method::Method;
 
 /// Work counters of one run.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -21,13 +23,25 @@ pub struct Stats {
     pub stiff_at: Option<f64>,
     /// Restarts at a switching surface of the right-hand side (contact loss or regain, ...).
     pub n_switches: u64,
+    /// Jacobian evaluations (`NJAC` of `rodas.f`; exact or by finite differences).
+    pub n_jac: u64,
+    /// LU decompositions of `I/(h gamma) - J` (`NDEC` of `rodas.f`).
+    pub n_lu: u64,
+    /// Accepted steps of an explicit method whose `|h lambda|` was beyond its stability limit,
+    /// inside the stiff spans of [`crate::ode::Solution::stiff_spans`].
+    pub n_stiff_steps: u64,
+    /// The method the run started with ([`Method::Auto`] is resolved to the one it chose).
+    pub method: Method,
+    /// With [`Method::Auto`]: the time from which RODAS took over, if it did.
+    pub switched_at: Option<f64>,
 }
 
 impl fmt::Display for Stats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "rhs={} steps={} accepted={} rejected={} switches={} stiff={}",
+            "{} rhs={} steps={} accepted={} rejected={} switches={} stiff={}",
+            self.method,
             self.n_rhs,
             self.n_steps,
             self.n_accepted,
@@ -37,6 +51,15 @@ impl fmt::Display for Stats {
         )?;
         if let Some(t) = self.stiff_at {
             write!(f, " (first at t={t})")?;
+        }
+        if self.n_stiff_steps > 0 {
+            write!(f, " stiff_steps={}", self.n_stiff_steps)?;
+        }
+        if self.n_jac > 0 || self.n_lu > 0 {
+            write!(f, " jac={} lu={}", self.n_jac, self.n_lu)?;
+        }
+        if let Some(t) = self.switched_at {
+            write!(f, " (rodas from t={t})")?;
         }
         Ok(())
     }

@@ -116,6 +116,10 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &StepWork, tol: &Toler
             e += tab.e[j] * kj[i];
         }
         let sk = tol.atol[i] + tol.rtol[i] * y[i].abs().max(work.y_new[i].abs());
+        // A component that overflowed would pass the test (err_i / inf = 0): not finite.
+        if work.y_new[i].is_infinite() {
+            return f64::INFINITY;
+        }
         let r = h * e / sk;
         sum += r * r;
     }

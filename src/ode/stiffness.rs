@@ -1,23 +1,27 @@
 //! Hairer's stiffness test (HNW II, Sec. IV.2, "Automatic stiffness detection"; `dopri5.f` after
-//! label 30).
+//! label 30, `dop853.f` after its label 64).
 //!
 //! On accepted steps the quantity `h_lambda = |h| |f(y_new) - f(y_stage)| / |y_new - y_stage|`
 //! estimates `h` times the dominant eigenvalue of the Jacobian, since both points sit at `t + h`.
 //! The boundary of DOPRI5's stability region on the negative axis is about 3.3; fifteen positive
 //! tests in a row (6 negatives reset the run) mean the step is limited by stability, not accuracy.
-//! For the paper's `tanh(v/eps)` friction this is exactly what happens in stick phases.
+//! For the paper's `tanh(v/eps)` friction this is exactly what happens in stick phases. DOP853's
+//! stability region reaches to about 6.1 on the negative axis, its limit is that.
 
 /// `h_lambda` above which a test counts as stiff (`dopri5.f`'s `3.25D0`).
-const STABILITY_LIMIT: f64 = 3.25;
+pub const STABILITY_LIMIT: f64 = 3.25;
+/// The same for DOP853 (`dop853.f`'s `6.1D0`).
+pub const STABILITY_LIMIT_DOP853: f64 = 6.1;
 /// Consecutive positive tests that declare the problem stiff (`IASTI.EQ.15`).
-const STIFF_RUN: u32 = 15;
+pub const STIFF_RUN: u32 = 15;
 /// Consecutive negative tests that clear the suspicion (`NONSTI.EQ.6`).
-const NONSTIFF_RUN: u32 = 6;
+pub const NONSTIFF_RUN: u32 = 6;
 
 /// State of the stiffness test across accepted steps.
 #[derive(Debug, Clone, Default)]
 pub struct StiffnessDetector {
     interval: u64,
+    limit: f64,
     positive: u32,
     negative: u32,
 }
@@ -25,8 +29,14 @@ pub struct StiffnessDetector {
 impl StiffnessDetector {
     /// Tests every `interval` accepted steps (and at every step while suspicious); `0` disables.
     pub fn new(interval: u64) -> Self {
+        Self::with_limit(interval, STABILITY_LIMIT)
+    }
+
+    /// The same with the stability limit `limit` of another method.
+    pub fn with_limit(interval: u64, limit: f64) -> Self {
         Self {
             interval,
+            limit,
             positive: 0,
             negative: 0,
         }
@@ -48,18 +58,13 @@ impl StiffnessDetector {
         f_new: &[f64],
         f_stage: &[f64],
     ) -> bool {
-        let mut num = 0.0;
-        let mut den = 0.0;
-        for i in 0..y_new.len() {
-            num += (f_new[i] - f_stage[i]).powi(2);
-            den += (y_new[i] - y_stage[i]).powi(2);
-        }
-        let h_lambda = if den > 0.0 {
-            h.abs() * (num / den).sqrt()
-        } else {
-            0.0
-        };
-        if h_lambda > STABILITY_LIMIT {
+        self.record(h_lambda(h, y_new, y_stage, f_new, f_stage))
+    }
+
+    /// Counts one test with the estimate `h_lambda` (from [`h_lambda`]); returns `true` when
+    /// the problem has just been found stiff.
+    pub fn record(&mut self, h_lambda: f64) -> bool {
+        if h_lambda > self.limit {
             self.negative = 0;
             self.positive += 1;
             if self.positive == STIFF_RUN {
@@ -74,5 +79,22 @@ impl StiffnessDetector {
             }
         }
         false
+    }
+}
+
+/// Hairer's estimate `|h| |f_new - f_stage| / |y_new - y_stage|` of `|h lambda|` from two points
+/// at the same time; 0 when the points coincide.
+#[inline]
+pub fn h_lambda(h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: &[f64]) -> f64 {
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for i in 0..y_new.len() {
+        num += (f_new[i] - f_stage[i]).powi(2);
+        den += (y_new[i] - y_stage[i]).powi(2);
+    }
+    if den > 0.0 {
+        h.abs() * (num / den).sqrt()
+    } else {
+        0.0
     }
 }

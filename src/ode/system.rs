@@ -14,7 +14,7 @@ pub trait System {
 
     /// Writes `f(t, y)` into `dydt`; both slices have length [`System::dim`].
     ///
-    /// Must not allocate: it is called six times per step.
+    /// Must not allocate: it is called six times per step (twelve with DOP853).
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]);
 
     /// Number of switching functions (surfaces where `f` is not smooth). Default: none.
@@ -42,6 +42,20 @@ pub trait System {
     /// (`Solution::modes`). Default: 0, a system without modes.
     fn mode(&self) -> u64 {
         0
+    }
+
+    /// Writes the Jacobian `df/dy` at `(t, y)` into `jac`, row-major `n x n`
+    /// (`jac[i * n + j] = d f_i / d y_j`), and returns `true`; or returns `false` (the default)
+    /// to let a stiff method use forward differences (`n` evaluations of `f`).
+    fn jacobian(&self, _t: f64, _y: &[f64], _jac: &mut [f64]) -> bool {
+        false
+    }
+
+    /// Writes `df/dt` at `(t, y)` into `dfdt` and returns `true`; or returns `false` (the
+    /// default) to let a stiff method use a forward difference (one evaluation). An autonomous
+    /// system writes zeros.
+    fn time_derivative(&self, _t: f64, _y: &[f64], _dfdt: &mut [f64]) -> bool {
+        false
     }
 
     /// Checks that `(t, y)` is an admissible state, one where `f` is defined.
@@ -76,6 +90,12 @@ impl<S: System + ?Sized> System for &S {
     }
     fn mode(&self) -> u64 {
         (**self).mode()
+    }
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) -> bool {
+        (**self).jacobian(t, y, jac)
+    }
+    fn time_derivative(&self, t: f64, y: &[f64], dfdt: &mut [f64]) -> bool {
+        (**self).time_derivative(t, y, dfdt)
     }
     fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
         (**self).check_state(t, y)

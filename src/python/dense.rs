@@ -4,9 +4,10 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::ode::DenseOutput;
+use crate::ode::{DenseKind, DenseOutput};
 
-/// Piecewise quartic interpolant of a run (DOPRI5's continuous extension).
+/// Piecewise polynomial interpolant of a run: each step's continuous extension (DOPRI5's
+/// quartic, DOP853's degree-7 one, RODAS's cubic), tagged with its kind.
 #[pyclass(module = "stickslip._core", name = "DenseSolution", frozen)]
 pub struct DenseSolution {
     pub(crate) inner: DenseOutput,
@@ -14,29 +15,42 @@ pub struct DenseSolution {
 
 #[pymethods]
 impl DenseSolution {
-    /// Rebuilds from `parts()` (used by pickling).
+    /// Rebuilds from `parts()` (used by pickling); without `kinds` every segment is DOPRI5's.
     #[staticmethod]
+    #[pyo3(signature = (n, t_start, t_end, h, r, kinds=None))]
     fn from_parts(
         n: usize,
         t_start: Vec<f64>,
         t_end: Vec<f64>,
         h: Vec<f64>,
         r: Vec<f64>,
+        kinds: Option<Vec<u8>>,
     ) -> PyResult<Self> {
-        DenseOutput::from_parts(n, t_start, t_end, h, r)
+        let kinds = match kinds {
+            Some(codes) => codes
+                .into_iter()
+                .map(DenseKind::from_code)
+                .collect::<Option<Vec<_>>>()
+                .ok_or_else(|| PyValueError::new_err("unknown dense-output kind"))?,
+            None => vec![DenseKind::Dopri5; h.len()],
+        };
+        DenseOutput::from_parts_with_kinds(n, t_start, t_end, h, r, kinds)
             .map(|inner| Self { inner })
             .ok_or_else(|| PyValueError::new_err("inconsistent dense-output parts"))
     }
 
-    /// `(n, t_start, t_end, h, r)`.
-    fn parts(&self) -> (usize, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    /// `(n, t_start, t_end, h, r, kinds)`.
+    #[allow(clippy::type_complexity)]
+    fn parts(&self) -> (usize, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<u8>) {
         let (a, b, h, r) = self.inner.parts();
+        let kinds = self.inner.kinds().iter().map(|k| k.code()).collect();
         (
             self.inner.dim(),
             a.to_vec(),
             b.to_vec(),
             h.to_vec(),
             r.to_vec(),
+            kinds,
         )
     }
 

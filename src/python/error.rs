@@ -6,9 +6,11 @@ use pyo3::exceptions::PyValueError;
 use pyo3::import_exception;
 use pyo3::PyErr;
 
+use crate::analysis::AnalysisError;
 use crate::model::{EquilibriumError, ParamError, SearchError};
-use crate::ode::InputError;
+use crate::ode::{FailureKind, InputError};
 use crate::simulate::SimulateError;
+use crate::sweep::SweepError;
 
 import_exception!(stickslip.errors, ParameterError);
 import_exception!(stickslip.errors, InitialStateError);
@@ -16,6 +18,13 @@ import_exception!(stickslip.errors, TimeSpanError);
 import_exception!(stickslip.errors, OptionError);
 import_exception!(stickslip.errors, EventError);
 import_exception!(stickslip.errors, FixedPointError);
+import_exception!(stickslip.errors, ConvergenceError);
+import_exception!(stickslip.errors, IntegrationError);
+import_exception!(stickslip.errors, TooManyStepsError);
+import_exception!(stickslip.errors, StepSizeError);
+import_exception!(stickslip.errors, StiffnessError);
+import_exception!(stickslip.errors, NonFiniteError);
+import_exception!(stickslip.errors, SingularConfigurationError);
 
 /// Errors of the binding layer: the core's, plus arrays of the wrong shape.
 #[derive(Debug)]
@@ -26,6 +35,31 @@ pub enum BindingError {
     Shape(String),
     /// From the fixed-point search or the Newton refinement of an equilibrium.
     FixedPoint(SearchError),
+    /// An option with an invalid value: the option's name and the message.
+    Option(&'static str, String),
+    /// From the sweep engine's checks of a sweep (before any point runs).
+    Sweep(SweepError),
+    /// From a dynamics analysis (Lyapunov exponents, shooting, ...).
+    Analysis(AnalysisError),
+}
+
+impl From<AnalysisError> for BindingError {
+    fn from(e: AnalysisError) -> Self {
+        match e {
+            AnalysisError::Input(input) => Self::Core(SimulateError::Input(input)),
+            AnalysisError::Model(model) => Self::Core(model),
+            other => Self::Analysis(other),
+        }
+    }
+}
+
+impl From<SweepError> for BindingError {
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::Input(input) => Self::Core(SimulateError::Input(input)),
+            other => Self::Sweep(other),
+        }
+    }
 }
 
 impl From<SearchError> for BindingError {
@@ -56,6 +90,41 @@ impl From<BindingError> for PyErr {
     fn from(e: BindingError) -> Self {
         match e {
             BindingError::Shape(msg) => PyValueError::new_err(msg),
+            BindingError::Sweep(e) => {
+                let msg = e.to_string();
+                match e {
+                    SweepError::Invalid { field, .. }
+                    | SweepError::UnknownQuantity { field, .. } => {
+                        OptionError::new_err((msg, field))
+                    }
+                    SweepError::Threads { .. } => OptionError::new_err((msg, "workers")),
+                    SweepError::Input(input) => {
+                        BindingError::Core(SimulateError::Input(input)).into()
+                    }
+                }
+            }
+            BindingError::Option(field, msg) => OptionError::new_err((msg, field)),
+            BindingError::Analysis(e) => {
+                let msg = e.to_string();
+                match e {
+                    AnalysisError::Options { field, .. } => OptionError::new_err((msg, field)),
+                    AnalysisError::Integration(f) => match f.kind {
+                        FailureKind::MaxSteps { .. } => TooManyStepsError::new_err((msg, f.t)),
+                        FailureKind::StepSizeUnderflow { .. } => StepSizeError::new_err((msg, f.t)),
+                        FailureKind::Stiff => StiffnessError::new_err((msg, f.t)),
+                        FailureKind::NonFinite => NonFiniteError::new_err((msg, f.t)),
+                        FailureKind::Singular(_) => SingularConfigurationError::new_err((msg, f.t)),
+                        FailureKind::Interrupted => IntegrationError::new_err((msg, f.t)),
+                    },
+                    AnalysisError::Input(input) => {
+                        BindingError::Core(SimulateError::Input(input)).into()
+                    }
+                    AnalysisError::Model(model) => BindingError::Core(model).into(),
+                    AnalysisError::NoReturn { .. }
+                    | AnalysisError::NotConverged { .. }
+                    | AnalysisError::Singular(_) => ConvergenceError::new_err(msg),
+                }
+            }
             BindingError::FixedPoint(e) => {
                 let msg = e.to_string();
                 match e {

@@ -1,10 +1,12 @@
 //! The pyo3 binding, compiled only with the `python` feature (maturin turns it on). It converts
 //! arguments, calls the pure-Rust core and converts results; the core never names pyo3.
 
+mod analysis;
 mod dense;
 mod equilibrium;
 mod error;
 mod solve;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -12,12 +14,17 @@ use pyo3::prelude::*;
 #[pymodule]
 mod _core {
     #[pymodule_export]
+    use super::analysis::{flow_derivative_py, lyapunov_map_py, lyapunov_py, periodic_orbit_py};
+    #[pymodule_export]
     use super::dense::DenseSolution;
     #[pymodule_export]
     use super::equilibrium::{fixed_point_near_py, fixed_points_py, jacobian_py};
     #[pymodule_export]
     use super::solve::{quantity_py, rhs_py, solve_py, validate_params_py};
+    #[pymodule_export]
+    use super::sweep::{sweep_chunk_py, sweep_statuses_py};
 
+    use crate::model::mode::MODE_QUANTITY_NAMES;
     use crate::model::{Observable, OBSERVABLES, PARAM_DOCS, PARAM_NAMES, STATE_NAMES};
     use pyo3::prelude::*;
 
@@ -44,6 +51,10 @@ mod _core {
         let units: Vec<&str> = OBSERVABLES.iter().map(|o| o.unit()).collect();
         m.add("OBSERVABLE_NAMES", names)?;
         m.add("OBSERVABLE_UNITS", units)?;
+        m.add("MODE_QUANTITY_NAMES", MODE_QUANTITY_NAMES.to_vec())?;
+        m.add("FRICTION_LAWS", crate::simulate::Friction::NAMES.to_vec())?;
+        let methods: Vec<&str> = crate::ode::Method::ALL.iter().map(|m| m.name()).collect();
+        m.add("METHODS", methods)?;
         Ok(())
     }
 

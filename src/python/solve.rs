@@ -14,9 +14,11 @@ use pyo3::types::PyDict;
 
 use super::dense::DenseSolution;
 use super::error::BindingError;
-use crate::model::{rhs, Params, N_PARAMS, N_STATES};
-use crate::ode::{FailureKind, Options, Output, Solution, Status};
-use crate::simulate::{simulate, EventSpec, Quantity};
+use crate::model::mode::{modes_at, MODE_QUANTITY_NAMES};
+use crate::model::switch_friction::observable_in_mode;
+use crate::model::{rhs, transitions, Mode, Observable, Params, N_PARAMS, N_STATES};
+use crate::ode::{FailureKind, Method, Options, Output, Solution, Status};
+use crate::simulate::{simulate, EventSpec, Friction, Quantity};
 
 pyo3::import_exception!(stickslip.errors, InternalError);
 
@@ -86,17 +88,61 @@ pub fn rhs_py<'py>(
     Ok(dydt.into_pyarray(py))
 }
 
+/// Mode codes (see `Mode::code`) as modes; names the argument `modes` on error.
+fn modes_from(codes: &PyReadonlyArray1<'_, u64>) -> Result<Vec<Mode>, BindingError> {
+    let codes = codes
+        .as_slice()
+        .map_err(|_| BindingError::Shape("modes must be contiguous".into()))?;
+    codes
+        .iter()
+        .map(|&c| {
+            Mode::from_code(c)
+                .ok_or_else(|| BindingError::Shape(format!("modes: {c} is not a mode code")))
+        })
+        .collect()
+}
+
+/// What [`quantity_py`] evaluates per row.
+enum Eval {
+    /// A state or an observable of the regularised model (or one that does not depend on it).
+    Plain(Quantity),
+    /// An observable in each row's mode of the event-driven model.
+    InMode(Observable, Vec<Mode>),
+    /// Whether block `.0` (0 or 1) sticks in each row's mode.
+    Stick(usize, Vec<Mode>),
+}
+
 /// A state or observable along a trajectory `ys` of shape `(m, 16)`: shape `(m,)`.
+///
+/// With `modes` (one `Mode` code per row, from a `friction="switch"` run) the friction forces
+/// and power are those of each row's mode, and the mode quantities (`stick1`, `stick2`) exist.
 #[pyfunction(name = "quantity")]
+#[pyo3(signature = (params, name, ys, modes=None))]
 pub fn quantity_py<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
     name: &str,
     ys: PyReadonlyArray2<'py, f64>,
+    modes: Option<PyReadonlyArray1<'py, u64>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = params_from(&params)?;
-    let q = Quantity::from_name(name)
-        .ok_or_else(|| PyValueError::new_err(format!("unknown quantity '{name}'")))?;
+    let modes = modes.as_ref().map(modes_from).transpose()?;
+    if modes.as_ref().is_some_and(|m| m.len() != ys.shape()[0]) {
+        return Err(BindingError::Shape("modes must have one entry per row of ys".into()).into());
+    }
+    let what = match (MODE_QUANTITY_NAMES.iter().position(|&n| n == name), modes) {
+        (Some(block), Some(m)) => Eval::Stick(block, m),
+        (Some(_), None) => {
+            return Err(PyValueError::new_err(format!(
+                "'{name}' needs the modes of a friction=\"switch\" run"
+            )))
+        }
+        (None, m) => match (Quantity::from_name(name), m) {
+            (Some(Quantity::Observable(o)), Some(m)) => Eval::InMode(o, m),
+            (Some(q), _) => Eval::Plain(q),
+            (None, _) => return Err(PyValueError::new_err(format!("unknown quantity '{name}'"))),
+        },
+    };
     if ys.shape()[1] != N_STATES {
         return Err(BindingError::Shape(format!(
             "states must have shape (m, 16), got {:?}",
@@ -114,7 +160,18 @@ pub fn quantity_py<'py>(
         .as_slice()
         .map_err(|_| BindingError::Shape("states must be C-contiguous".into()))?;
     let out: Vec<f64> = guarded("quantity", || {
-        flat.chunks_exact(N_STATES).map(|y| q.eval(&p, y)).collect()
+        let rows = flat.chunks_exact(N_STATES);
+        match &what {
+            Eval::Plain(q) => rows.map(|y| q.eval(&p, y)).collect(),
+            Eval::InMode(o, m) => rows
+                .zip(m)
+                .map(|(y, &mode)| observable_in_mode(*o, &p, y, mode))
+                .collect(),
+            Eval::Stick(b, m) => m
+                .iter()
+                .map(|mode| f64::from(u8::from(mode.0[*b].is_stick())))
+                .collect(),
+        }
     })?;
     Ok(out.into_pyarray(py))
 }
@@ -124,7 +181,8 @@ pub fn quantity_py<'py>(
 #[pyo3(signature = (
     params, t_span, y0, *, rtol, atol, t_eval=None, dense_output=false,
     max_step=f64::INFINITY, first_step=None, max_steps=100_000, events=Vec::new(),
-    stiffness_interval=1000, stop_on_stiffness=false, event_scan=4
+    stiffness_interval=1000, stop_on_stiffness=false, event_scan=4, friction="tanh",
+    method="dopri5"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve_py<'py>(
@@ -143,8 +201,26 @@ pub fn solve_py<'py>(
     stiffness_interval: u64,
     stop_on_stiffness: bool,
     event_scan: usize,
+    friction: &str,
+    method: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params)?;
+    let friction = Friction::from_name(friction).ok_or_else(|| {
+        BindingError::Option(
+            "friction",
+            format!(
+                "friction must be one of {:?}, got '{friction}'",
+                Friction::NAMES
+            ),
+        )
+    })?;
+    let method = Method::from_name(method).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        BindingError::Option(
+            "method",
+            format!("method must be one of {names:?}, got '{method}'"),
+        )
+    })?;
     let y0 = state_from(&y0, "y0")?;
     // Copy everything out of Python objects: nothing borrowed may cross the lock release below.
     let output = match &t_eval {
@@ -160,7 +236,7 @@ pub fn solve_py<'py>(
         stiffness_interval,
         stop_on_stiffness,
         event_scan,
-        ..Options::default()
+        ..Options::for_method(method)
     };
     let specs: Vec<EventSpec> = events
         .into_iter()
@@ -190,6 +266,7 @@ pub fn solve_py<'py>(
         let r = guarded("solve", || {
             simulate(
                 &p,
+                friction,
                 t_span,
                 &y0,
                 &opts,
@@ -205,7 +282,7 @@ pub fn solve_py<'py>(
         return Err(err);
     }
     let sol = result?.map_err(BindingError::from)?;
-    solution_dict(py, sol)
+    solution_dict(py, sol, friction, t_span.1 >= t_span.0)
 }
 
 fn failure_name(kind: &FailureKind) -> &'static str {
@@ -219,10 +296,32 @@ fn failure_name(kind: &FailureKind) -> &'static str {
     }
 }
 
-fn solution_dict(py: Python<'_>, sol: Solution) -> PyResult<Bound<'_, PyDict>> {
+fn solution_dict(
+    py: Python<'_>,
+    sol: Solution,
+    friction: Friction,
+    forward: bool,
+) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     let m = sol.t.len();
     let n = sol.n;
+    // The tanh model has no modes: its log is the driver's constant default.
+    if friction == Friction::Switch {
+        let trans: Vec<(f64, usize, &str, &str)> = transitions(&sol.modes)
+            .iter()
+            .map(|tr| (tr.t, tr.block, tr.from.name(), tr.to.name()))
+            .collect();
+        d.set_item(
+            "mode",
+            modes_at(&sol.modes, &sol.t, forward).into_pyarray(py),
+        )?;
+        d.set_item("transitions", trans)?;
+        d.set_item("modes", &sol.modes)?;
+    } else {
+        d.set_item("mode", py.None())?;
+        d.set_item("transitions", Vec::<(f64, usize, &str, &str)>::new())?;
+        d.set_item("modes", Vec::<(f64, u64)>::new())?;
+    }
     d.set_item("t", sol.t.into_pyarray(py))?;
     d.set_item("y", sol.y.into_pyarray(py).reshape([m, n])?)?;
     let mut t_events = Vec::with_capacity(sol.events.len());
@@ -243,6 +342,12 @@ fn solution_dict(py: Python<'_>, sol: Solution) -> PyResult<Bound<'_, PyDict>> {
     stats.set_item("n_stiff", s.n_stiff)?;
     stats.set_item("stiff_at", s.stiff_at)?;
     stats.set_item("n_switches", s.n_switches)?;
+    stats.set_item("n_jac", s.n_jac)?;
+    stats.set_item("n_lu", s.n_lu)?;
+    stats.set_item("n_stiff_steps", s.n_stiff_steps)?;
+    stats.set_item("stiff_spans", &sol.stiff_spans)?;
+    stats.set_item("method", s.method.name())?;
+    stats.set_item("switched_at", s.switched_at)?;
     d.set_item("stats", stats)?;
     match sol.outcome {
         Ok(Status::Finished) => {

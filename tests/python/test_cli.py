@@ -135,6 +135,8 @@ def test_run_one_scene_writes_figures_and_data(capsys, tmp_path):
     assert np.allclose(n1, sol.observable("N1"), rtol=1e-6)
 
 
+# The stiff scenes (Figs. 8, 11-13) warn that they are held back by stiffness, by design.
+@pytest.mark.filterwarnings("ignore::stickslip.errors.StiffnessWarning")
 def test_run_user_file_every_figure_kind(capsys, tmp_path):
     scene = tmp_path / "mine.toml"
     kinds = ["angles", "trajectories", "phase", "forces", "velocities", "energy", "sync"]
@@ -157,6 +159,7 @@ def test_run_all_dry_run_lists_every_paper_scene(capsys, tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+@pytest.mark.filterwarnings("ignore::stickslip.errors.StiffnessWarning")
 def test_run_all_shortened(capsys, tmp_path, fake_fixed_points):
     status, out, err = run_cli(
         capsys, "run", "--all", "--t-end", "0.5", "--out", str(tmp_path), "--dpi", "40"

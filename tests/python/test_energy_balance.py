@@ -72,7 +72,10 @@ def work(sol, power, p):
 
 
 def run(params, y0, rtol, atol):
-    sol = stickslip.simulate(params, (0.0, T_END), y0, rtol=rtol, atol=atol, dense_output=True)
+    # The Fig. 11 case is stiff in its stick phases; the balance, not the warning, is the point.
+    sol = stickslip.simulate(
+        params, (0.0, T_END), y0, rtol=rtol, atol=atol, dense_output=True, warn_stiff=False
+    )
     assert sol.success and sol.t[-1] == T_END
     return sol
 

@@ -441,7 +441,9 @@ def test_stop_on_stiffness() -> None:
     sol = check_failure(info.value, StiffnessError, span)
     assert "stiff" in str(info.value)
     assert sol.stats.n_stiff >= 1
-    assert simulate(p, (0.0, 0.5)).success  # without the flag, only counted
+    # Without the flag, only counted (and reported by a StiffnessWarning).
+    with pytest.warns(stickslip.StiffnessWarning):
+        assert simulate(p, (0.0, 0.5)).success
 
 
 # -- pickling ----------------------------------------------------------------------------------

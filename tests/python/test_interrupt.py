@@ -23,8 +23,32 @@ STIFF = Params(m=0.1, kappa=0.35, v_dr=0.01)
 MANY_STEPS = 30_000_000
 
 
-@pytest.mark.parametrize("how", ["interrupt_main", "pthread_kill"])
-def test_ctrl_c_stops_a_long_run_promptly(how: str) -> None:
+def _variants() -> list[dict[str, str]]:
+    """Every integration method and friction model ``simulate`` offers (each has its own loop),
+    besides the default."""
+    import inspect
+
+    from stickslip import extremes
+
+    defaults = inspect.signature(simulate).parameters
+    return [
+        {axis: v}
+        for axis in ("method", "friction")
+        for v in extremes.axis_values(axis)
+        if v != defaults[axis].default
+    ]
+
+
+def _variant_id(variant: dict[str, str]) -> str:
+    return "-".join(variant.values()) or "default"
+
+
+@pytest.mark.parametrize(
+    ("how", "variant"),
+    [("interrupt_main", {}), ("pthread_kill", {})] + [("pthread_kill", v) for v in _variants()],
+    ids=lambda x: x if isinstance(x, str) else _variant_id(x),
+)
+def test_ctrl_c_stops_a_long_run_promptly(how: str, variant: dict[str, str]) -> None:
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         pytest.skip("SIGINT is not handled by Python's default handler here")
     main = threading.main_thread()
@@ -44,7 +68,7 @@ def test_ctrl_c_stops_a_long_run_promptly(how: str) -> None:
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            simulate(STIFF, (0.0, 1e5), t_eval=[1e5], max_steps=MANY_STEPS)
+            simulate(STIFF, (0.0, 1e5), t_eval=[1e5], max_steps=MANY_STEPS, **variant)
         caught = time.perf_counter()
     finally:
         timer.cancel()
@@ -53,6 +77,8 @@ def test_ctrl_c_stops_a_long_run_promptly(how: str) -> None:
     latency = caught - sent[0]
     assert 0.0 <= latency < 1.0, f"KeyboardInterrupt {latency:.3f} s after the signal"
     assert sent[0] - start >= 0.25
+    # The interrupted run left nothing behind: the next one runs normally.
+    assert simulate(STIFF, (0.0, 0.05), warn_stiff=False, **variant).success
 
 
 def test_the_interpreter_lock_is_released_during_a_run() -> None:

@@ -17,7 +17,9 @@ from stickslip import _core, plots
 def sol():
     """The Fig. 11 case (slow belt: the blocks stick and slip), 4 s."""
     params = ss.Params(m=0.1, kappa=0.35, v_dr=0.01)
-    return ss.simulate(params, (0.0, 4.0), t_eval=np.linspace(0, 4, 801), rtol=1e-8, atol=1e-10)
+    return ss.simulate(
+        params, (0.0, 4.0), t_eval=np.linspace(0, 4, 801), rtol=1e-8, atol=1e-10, warn_stiff=False
+    )
 
 
 @pytest.fixture

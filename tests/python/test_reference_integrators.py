@@ -135,7 +135,8 @@ def hairer_dopri5(params, y0, t_end, rtol, atol):
 
 def compare_with_hairer(params, y0, t_end, rtol, atol):
     ref = hairer_dopri5(params, y0, t_end, rtol, atol)
-    sol = stickslip.simulate(params, (0.0, t_end), y0, rtol=rtol, atol=atol)
+    # The m = 0.1 case is stiff in its stick phases on purpose: the warning is not the point.
+    sol = stickslip.simulate(params, (0.0, t_end), y0, rtol=rtol, atol=atol, warn_stiff=False)
     st = sol.stats
     ours = {
         "n_rhs": st.n_rhs,

@@ -53,6 +53,8 @@ def test_shipped_scene_loads(name):
     json.dumps(scene.to_dict())
 
 
+# The stiff scenes (Figs. 8, 11-13) warn that they are held back by stiffness, by design.
+@pytest.mark.filterwarnings("ignore::stickslip.errors.StiffnessWarning")
 @pytest.mark.parametrize("name", [n for n in PAPER if n not in ("fig03", "fig04")])
 def test_shipped_scene_runs_shortened(name):
     scene = load_scene(name, overrides=SHORT)
@@ -165,7 +167,10 @@ def test_overrides_layer():
         ("[run]\nmax_steps = 1.5", "[run].max_steps: expected an integer, got number 1.5"),
         ("[run]\nsamples = 1", "[run].samples: must be at least 2"),
         ('[run]\nsamples = "all"', '[run].samples: expected an integer or "steps"'),
-        ('[run]\nmethod = "rk4"', "[run].method: unknown method 'rk4' (available: dopri5)"),
+        (
+            '[run]\nmethod = "rk4"',
+            "[run].method: unknown method 'rk4' (available: dopri5, dop853, rodas, auto)",
+        ),
         ("[run]\nt_span = [1.0, 1.0]", "[run].t_span: must be two distinct finite times"),
         ("[run]\nt_end = 1.0\nt_span = [0.0, 2.0]", "[run]: give either t_end or t_span"),
         ("[run]\nrtl = 1e-6", "[run].rtl: unknown key 'rtl'; did you mean 'rtol'"),
@@ -245,6 +250,7 @@ def test_run_options_t_eval():
 # -- the spans show what the paper describes ------------------------------------------------------
 
 
+@pytest.mark.filterwarnings("ignore::stickslip.errors.StiffnessWarning")
 @pytest.mark.parametrize("name", ["fig05", "fig06", "fig07", "fig08", "fig09", "fig10"])
 def test_transition_scenes_end_at_rest(name):
     """Figs. 5-10: the span is long enough for the pendulums to reach a stable position."""
@@ -265,6 +271,7 @@ def test_fig09_and_fig10_end_at_different_fixed_points():
     )
 
 
+@pytest.mark.filterwarnings("ignore::stickslip.errors.StiffnessWarning")
 def test_in_phase_anti_phase_alternation_of_fig13_only():
     """Figs. 11-13: the running correlation of phi_1 and phi_2 reaches anti-phase (-1) over and
     over for v_dr = 0.1 (Fig. 13); for v_dr = 0.01 (Fig. 11) the pendulums stay in phase."""

@@ -16,7 +16,7 @@ import numpy.typing as npt
 import pytest
 
 import stickslip
-from stickslip import Event, EventError, Params, Solution, simulate, zero_state
+from stickslip import Event, EventError, Params, Solution, StiffnessWarning, simulate, zero_state
 
 Array = npt.NDArray[np.float64]
 IDX = {name: i for i, name in enumerate(stickslip.STATE_NAMES)}
@@ -175,7 +175,15 @@ def test_stats(default_run: Solution) -> None:
         "n_stiff",
         "stiff_at",
         "n_switches",
+        "n_jac",
+        "n_lu",
+        "n_stiff_steps",
+        "stiff_spans",
+        "method",
+        "switched_at",
     ]
+    assert stats.method == "dopri5" and stats.switched_at is None
+    assert (stats.n_jac, stats.n_lu, stats.n_stiff_steps, stats.stiff_spans) == (0, 0, 0, ())
     for name in ("n_rhs", "n_steps", "n_accepted", "n_rejected", "n_stiff", "n_switches"):
         value = getattr(stats, name)
         assert isinstance(value, int), name
@@ -201,9 +209,12 @@ def test_stats_with_given_first_step() -> None:
 
 def test_stiffness_is_counted_on_the_fig11_case() -> None:
     # DESIGN.md: in stick phases eps = 1e-4 makes the system stiff (Fig. 11 parameters).
-    sol = simulate(Params(m=0.1, kappa=0.35, v_dr=0.01), (0.0, 1.0))
+    with pytest.warns(StiffnessWarning, match="held back by stiffness"):
+        sol = simulate(Params(m=0.1, kappa=0.35, v_dr=0.01), (0.0, 1.0))
     assert sol.success
     assert sol.stats.n_stiff >= 1
+    assert sol.stats.n_stiff_steps > 0.5 * sol.stats.n_accepted
+    assert len(sol.stats.stiff_spans) >= 1
     assert sol.stats.stiff_at is not None
     assert 0.0 < sol.stats.stiff_at <= 1.0
 
@@ -522,8 +533,8 @@ def test_y0_is_not_modified() -> None:
 def test_params_pickle_and_rerun() -> None:
     p = Params(m=0.1, kappa=0.35, v_dr=0.01)
     q = pickle.loads(pickle.dumps(p))
-    a = simulate(p, (0.0, 0.2))
-    b = simulate(q, (0.0, 0.2))
+    a = simulate(p, (0.0, 0.2), warn_stiff=False)
+    b = simulate(q, (0.0, 0.2), warn_stiff=False)
     np.testing.assert_array_equal(a.y, b.y)
 
 
@@ -535,6 +546,7 @@ def test_runs_are_reproducible_bit_for_bit() -> None:
             swing_y0(),
             dense_output=True,
             events=[Event("phi1", 0.0), Event("N1", 5.0)],
+            warn_stiff=False,
         )
 
     a, b = run(), run()

@@ -1,0 +1,175 @@
+"""Sweep benchmarks: ensemble time per trajectory, points per second on 1 and 2 threads, the
+Dask overhead per point, and the peak memory of a 100,000-point sweep.
+
+Run ``python benches/sweep_bench.py`` (about two minutes on two cores); ``--markdown`` prints
+the table for ``benches/README.md``. Every figure of one run is measured in that run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from stickslip import Params, sweep
+
+FIG5 = Params()
+FIG11 = Params(m=0.1, kappa=0.35)
+
+
+CPU: dict[str, float] = {}
+
+
+def timed(fn, repeat: int = 3, key: str | None = None) -> float:
+    """Best wall time of ``repeat`` calls [s]; the CPU time of all threads of that call goes to
+    ``CPU[key]`` (on a loaded machine CPU time shows the work, wall time the waiting)."""
+    best, cpu = float("inf"), float("inf")
+    for _ in range(repeat):
+        start, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall, used = time.perf_counter() - start, time.process_time() - c0
+        if wall < best:
+            best, cpu = wall, used
+    if key is not None:
+        CPU[key] = cpu
+    return best
+
+
+def ensemble(t_end: float) -> dict[str, float]:
+    grid = {"kappa": np.linspace(0.3, 1.0, 64)}
+    run = lambda: sweep(FIG5, grid, (0.0, t_end), rtol=1e-6, progress=False, chunk_size=64)  # noqa: E731
+    seconds = timed(run, key="ensemble")
+    return {
+        "t_end": t_end,
+        "ms_per_trajectory": 1e3 * seconds / 64,
+        "cpu_ms_per_trajectory": 1e3 * CPU["ensemble"] / 64,
+    }
+
+
+def vdr_sweep(n: int, t_end: float, workers: int) -> float:
+    grid = {"v_dr": np.linspace(0.005, 0.5, n)}
+    seconds = timed(
+        lambda: sweep(FIG11, grid, (0.0, t_end), workers=workers, max_steps=10**7, progress=False),
+        repeat=1,
+        key=f"vdr{workers}",
+    )
+    return n / seconds
+
+
+def basin_grid(workers: int) -> float:
+    grid = {"kappa": np.linspace(0.34, 0.37, 24), "phi1": np.linspace(-0.6, 0.6, 24)}
+    seconds = timed(
+        lambda: sweep(FIG5, grid, (0.0, 20.0), workers=workers, progress=False), repeat=1
+    )
+    return 24 * 24 / seconds
+
+
+def dask_overhead(n: int, t_end: float) -> dict[str, float]:
+    from distributed import Client, LocalCluster
+
+    grid = {"v_dr": np.linspace(0.05, 0.5, n)}
+    kw = dict(max_steps=10**7, progress=False, chunk_size=16)
+    local = timed(lambda: sweep(FIG11, grid, (0.0, t_end), workers=2, **kw), repeat=2)
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        warm = {"v_dr": [0.1, 0.2]}
+        sweep(FIG11, warm, (0.0, 0.1), backend="dask", client=client, progress=False)
+        remote = timed(
+            lambda: sweep(FIG11, grid, (0.0, t_end), backend="dask", client=client, **kw),
+            repeat=2,
+        )
+    return {
+        "points": n,
+        "local_s": local,
+        "dask_s": remote,
+        "overhead_ms_per_point": 1e3 * (remote - local) / n,
+    }
+
+
+def _peak_child(n: int) -> None:
+    grid = {"v_dr": np.linspace(0.01, 0.5, n)}
+    sweep(FIG5.replace(), grid, (0.0, 0.02), measures=("final_state",), progress=False)
+    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+
+
+def peak_memory_mb(n: int) -> float:
+    """Peak resident memory [MB] of a fresh process that runs an ``n``-point sweep."""
+    out = subprocess.run(
+        [sys.executable, __file__, "--peak-child", str(n)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return int(out.stdout.split()[-1]) / 1024
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--peak-child", type=int, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.peak_child:
+        _peak_child(args.peak_child)
+        return
+    results: dict[str, object] = {}
+    results["ensemble"] = [ensemble(10.0), ensemble(100.0)]
+    n, t_end = 1000, 1.0
+    one, two = vdr_sweep(n, t_end, 1), vdr_sweep(n, t_end, 2)
+    results["vdr"] = {
+        "points": n,
+        "t_end": t_end,
+        "pps_1": one,
+        "pps_2": two,
+        "speedup": two / one,
+        "cpu_1": CPU["vdr1"],
+        "cpu_2": CPU["vdr2"],
+        "load": os.getloadavg()[0],
+    }
+    b1, b2 = basin_grid(1), basin_grid(2)
+    results["basins"] = {"pps_1": b1, "pps_2": b2, "speedup": b2 / b1}
+    results["dask"] = dask_overhead(256, 1.0)
+    results["memory"] = {str(k): peak_memory_mb(k) for k in (1_000, 10_000, 100_000)}
+    print(json.dumps(results, indent=1))
+    if args.markdown:
+        print(markdown(results))
+
+
+def markdown(r: dict) -> str:
+    e10, e100 = r["ensemble"]
+    v, b, d, m = r["vdr"], r["basins"], r["dask"], r["memory"]
+    rows = [
+        "| measure | figure |",
+        "|---|---|",
+        f"| Fig. 5 ensemble, 64 x kappa in [0.3, 1], rtol 1e-6, t = 0..10 s | "
+        f"{e10['ms_per_trajectory']:.2f} ms per trajectory wall (2 threads); "
+        f"{e10['cpu_ms_per_trajectory']:.2f} ms CPU |",
+        f"| same, t = 0..100 s (the figure's span) | {e100['ms_per_trajectory']:.2f} ms wall; "
+        f"{e100['cpu_ms_per_trajectory']:.2f} ms CPU per trajectory |",
+        f"| Fig. 11 v_dr sweep, {v['points']} points in [0.005, 0.5], t = 0..{v['t_end']:g} s | "
+        f"{v['pps_1']:.0f} points/s on 1 thread, {v['pps_2']:.0f} on 2: "
+        f"{v['speedup']:.2f}x (CPU {v['cpu_1']:.1f} s vs {v['cpu_2']:.1f} s; load "
+        f"{v['load']:.1f}) |",
+        f"| basin grid 24 x 24 (kappa x phi1), Fig. 5 case, t = 0..20 s | {b['pps_1']:.0f} "
+        f"points/s on 1 thread, {b['pps_2']:.0f} on 2: {b['speedup']:.2f}x |",
+        f"| Dask LocalCluster (2 processes x 1 thread), {d['points']} points, chunks of 16 | "
+        f"{d['dask_s']:.2f} s vs {d['local_s']:.2f} s local: "
+        f"{d['overhead_ms_per_point']:+.2f} ms per point |",
+        "| peak RSS, 1k / 10k / 100k points (final state, t = 0..0.02 s) | "
+        + " / ".join(f"{m[k]:.0f} MB" for k in ("1000", "10000", "100000"))
+        + " |",
+    ]
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    main()

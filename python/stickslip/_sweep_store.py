@@ -1,0 +1,210 @@
+"""The on-disk store of a sweep: a manifest naming the sweep, and one ``.npz`` file per finished
+chunk, each written atomically (temporary file, then rename), so that a sweep cut short keeps
+every chunk it finished and a rerun computes only the rest.
+
+Layout of a store folder::
+
+    manifest.json         format, version, spec hash, number of points, chunk size, the spec
+    chunk-000000.npz      the measures of points 0..chunk_size-1, and _spec_hash, _chunk, _n
+    chunk-000001.npz      ...
+
+A chunk file is either absent or complete: it appears only by ``os.replace`` of a fully written
+and synced temporary file. A store of another sweep, or a chunk that cannot be read or does not
+belong to it, is refused with :class:`~stickslip.errors.SweepStoreError`, never mixed in.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import tempfile
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import SweepStoreError
+
+__all__ = ["FORMAT", "FORMAT_VERSION", "MANIFEST", "Store"]
+
+FORMAT = "stickslip-sweep"
+FORMAT_VERSION = 1
+MANIFEST = "manifest.json"
+_CHUNK = re.compile(r"^chunk-(\d{6,})\.npz$")
+# Temporary files start with a dot, so that a chunk name only ever denotes a complete chunk.
+_TMP_PREFIX = ".tmp-"
+
+
+def _atomic_write(path: Path, write: Any) -> None:
+    """Calls ``write(file)`` on a temporary file next to ``path``, syncs it, renames it."""
+    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX + path.name + ".", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+class Store:
+    """A sweep's output folder (see the module docstring)."""
+
+    def __init__(self, path: Path, spec_hash: str, n_points: int, chunk_size: int) -> None:
+        self.path = path
+        self.spec_hash = spec_hash
+        self.n_points = n_points
+        self.chunk_size = chunk_size
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunks of the sweep."""
+        return -(-self.n_points // self.chunk_size)
+
+    def chunk_len(self, i: int) -> int:
+        """Number of points of chunk ``i``."""
+        return min(self.chunk_size, self.n_points - i * self.chunk_size)
+
+    def chunk_path(self, i: int) -> Path:
+        """The file of chunk ``i``."""
+        return self.path / f"chunk-{i:06d}.npz"
+
+    @staticmethod
+    def read_manifest(path: Path) -> dict[str, Any]:
+        """The manifest of the store at ``path``, checked for format and version."""
+        file = path / MANIFEST
+        try:
+            data = json.loads(file.read_text())
+        except FileNotFoundError:
+            raise SweepStoreError(f"'{path}' is not a sweep output: no {MANIFEST}") from None
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise SweepStoreError(f"'{file}' is corrupt ({exc}); delete the folder") from None
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise SweepStoreError(f"'{file}' is not a stickslip sweep manifest")
+        if data.get("format_version") != FORMAT_VERSION:
+            raise SweepStoreError(
+                f"'{file}' has format version {data.get('format_version')!r}; this stickslip "
+                f"reads version {FORMAT_VERSION}"
+            )
+        for key, kind in (("spec_hash", str), ("n_points", int), ("chunk_size", int)):
+            if not isinstance(data.get(key), kind):
+                raise SweepStoreError(f"'{file}' is corrupt: bad or missing '{key}'")
+        return data
+
+    @classmethod
+    def open(
+        cls,
+        path: str | os.PathLike[str],
+        *,
+        spec_hash: str,
+        n_points: int,
+        chunk_size: int | None,
+        spec: Mapping[str, Any],
+        default_chunk_size: int,
+    ) -> Store:
+        """Creates the store of a sweep at ``path``, or reopens it to resume.
+
+        ``chunk_size=None`` takes the store's chunk size (or ``default_chunk_size`` for a new
+        store). Refuses a folder holding another sweep, another chunk size, or files that are
+        not a sweep's.
+        """
+        root = Path(path)
+        if (root / MANIFEST).exists():
+            data = cls.read_manifest(root)
+            if data["spec_hash"] != spec_hash:
+                raise SweepStoreError(
+                    f"'{root}' holds the output of a different sweep (spec hash "
+                    f"{data['spec_hash'][:12]}, this sweep {spec_hash[:12]}); use another "
+                    "output folder or delete it"
+                )
+            if chunk_size is not None and data["chunk_size"] != chunk_size:
+                raise SweepStoreError(
+                    f"'{root}' was written with chunk_size={data['chunk_size']}, not "
+                    f"{chunk_size}; pass chunk_size={data['chunk_size']} (or None) to resume"
+                )
+            if data["n_points"] != n_points:
+                raise SweepStoreError(f"'{root}/{MANIFEST}' is corrupt: n_points differs")
+            store = cls(root, spec_hash, n_points, data["chunk_size"])
+        else:
+            if root.exists() and not root.is_dir():
+                raise SweepStoreError(f"'{root}' exists and is not a folder")
+            if root.exists() and any(not p.name.startswith(_TMP_PREFIX) for p in root.iterdir()):
+                raise SweepStoreError(
+                    f"'{root}' is not empty and holds no sweep ({MANIFEST} missing); refusing "
+                    "to write into it"
+                )
+            root.mkdir(parents=True, exist_ok=True)
+            size = default_chunk_size if chunk_size is None else chunk_size
+            store = cls(root, spec_hash, n_points, size)
+            manifest = {
+                "format": FORMAT,
+                "format_version": FORMAT_VERSION,
+                "spec_hash": spec_hash,
+                "n_points": n_points,
+                "chunk_size": size,
+                "spec": dict(spec),
+            }
+            text = json.dumps(manifest, indent=1).encode()
+            _atomic_write(root / MANIFEST, lambda f: f.write(text))
+        store._remove_temporaries()
+        return store
+
+    def _remove_temporaries(self) -> None:
+        # Left by a run killed while writing; never a complete chunk.
+        for p in self.path.iterdir():
+            if p.name.startswith(_TMP_PREFIX):
+                p.unlink(missing_ok=True)
+
+    def done(self) -> list[int]:
+        """Indices of the chunks on disk, sorted; a stray chunk index is refused."""
+        found = []
+        for p in self.path.iterdir():
+            m = _CHUNK.match(p.name)
+            if m:
+                i = int(m.group(1))
+                if i >= self.n_chunks:
+                    raise SweepStoreError(
+                        f"'{p}' does not belong to this sweep ({self.n_chunks} chunks)"
+                    )
+                found.append(i)
+        return sorted(found)
+
+    def write(self, i: int, arrays: Mapping[str, npt.NDArray[Any]]) -> None:
+        """Writes chunk ``i`` atomically."""
+        payload = {
+            **arrays,
+            "_spec_hash": np.array(self.spec_hash),
+            "_chunk": np.array(i),
+            "_n": np.array(self.chunk_len(i)),
+        }
+        savez: Any = np.savez  # numpy's stub types **kwds as its allow_pickle flag
+        _atomic_write(self.chunk_path(i), lambda f: savez(f, **payload))
+
+    def read(self, i: int, names: tuple[str, ...]) -> dict[str, npt.NDArray[Any]]:
+        """Chunk ``i``'s arrays ``names``, checked to belong to this sweep."""
+        path = self.chunk_path(i)
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            raise SweepStoreError(
+                f"'{path}' is corrupt ({exc}); delete it to have that chunk recomputed"
+            ) from None
+        n = self.chunk_len(i)
+        if str(arrays.get("_spec_hash", "")) != self.spec_hash:
+            raise SweepStoreError(f"'{path}' belongs to a different sweep (spec hash differs)")
+        if arrays.get("_chunk") != i or arrays.get("_n") != n:
+            raise SweepStoreError(f"'{path}' is not chunk {i} of this sweep")
+        missing = [k for k in names if k not in arrays]
+        if missing:
+            raise SweepStoreError(f"'{path}' lacks {', '.join(missing)}; delete it to recompute")
+        bad = [k for k in names if arrays[k].shape[:1] != (n,)]
+        if bad:
+            raise SweepStoreError(f"'{path}': {bad[0]} does not hold {n} points")
+        return {k: arrays[k] for k in names}

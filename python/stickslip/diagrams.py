@@ -1,0 +1,298 @@
+"""Orbit (bifurcation) diagrams, basins of attraction and resonance curves: each one sweep,
+computed once into a data object whose ``plot(ax=None)`` draws it and never integrates."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ._sweep_grid import _PARAM_INDEX
+from .errors import OptionError
+from .fixed_points import FixedPoint
+from .fixed_points import fixed_points as find_fixed_points
+from .params import SHORTHANDS, Params
+from .sweep import sweep
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.axes import Axes
+    from matplotlib.collections import PathCollection, QuadMesh
+    from matplotlib.legend import Legend
+    from matplotlib.lines import Line2D
+
+__all__ = [
+    "FAILED",
+    "NO_MATCH",
+    "Basins",
+    "OrbitDiagram",
+    "ResonanceCurve",
+    "basins",
+    "orbit_diagram",
+    "resonance_curve",
+]
+
+Array = npt.NDArray[np.float64]
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    return plt.gca()
+
+
+@dataclass(frozen=True, eq=False)
+class OrbitDiagram:
+    """Poincare-section values of ``variable`` against a swept ``parameter``.
+
+    Attributes
+    ----------
+    data : xarray.Dataset
+        The sweep (variables ``poincare``, ``poincare_count``, ``status``, ...).
+    parameter, variable : str
+        The swept key and the recorded quantity.
+    """
+
+    data: xr.Dataset
+    parameter: str
+    variable: str
+
+    @property
+    def values(self) -> Array:
+        """The parameter values, shape ``(n,)``."""
+        return np.asarray(self.data[self.parameter].values, dtype=float)
+
+    @property
+    def points(self) -> Array:
+        """Section values per parameter value, shape ``(n, max_crossings)``, NaN-padded."""
+        return np.asarray(self.data["poincare"].values, dtype=float)
+
+    def plot(self, ax: Axes | None = None, **kwargs: Any) -> PathCollection:
+        """Draws every section value as a dot over its parameter value; returns the dots."""
+        ax = _axes(ax)
+        pts = self.points
+        x = np.broadcast_to(self.values[:, None], pts.shape)
+        keep = np.isfinite(pts)
+        style = {"s": 1.0, "c": "k", "linewidths": 0, **kwargs}
+        dots = ax.scatter(x[keep], pts[keep], **style)
+        ax.set_xlabel(self.parameter)
+        ax.set_ylabel(f"{self.variable} on the section")
+        return dots
+
+
+def orbit_diagram(
+    params: Params | None,
+    parameter: str,
+    values: npt.ArrayLike,
+    t_span: Sequence[float],
+    *,
+    variable: str = "phi1",
+    section: Any = None,
+    transient: float | None = None,
+    max_crossings: int = 64,
+    y0: npt.ArrayLike | None = None,
+    **kwargs: Any,
+) -> OrbitDiagram:
+    """Bifurcation diagram: ``variable`` on a Poincare section against ``parameter``.
+
+    The default section is the variable's maxima (its velocity falling through zero), the
+    classic orbit diagram of an oscillator; give ``section`` (an :class:`~stickslip.Event` or
+    ``(quantity, level, direction)``) for another. The last ``max_crossings`` crossings after
+    ``transient`` are kept (default: half the span). Other keywords go to :func:`sweep`.
+    """
+    ds = sweep(
+        params,
+        {parameter: values},
+        t_span,
+        y0=y0,
+        measures=("poincare",),
+        variable=variable,
+        section=section,
+        transient=transient,
+        max_crossings=max_crossings,
+        **kwargs,
+    )
+    return OrbitDiagram(ds, parameter, variable)
+
+
+@dataclass(frozen=True, eq=False)
+class ResonanceCurve:
+    """Amplitude (half the peak-to-peak range after the transient) against a parameter."""
+
+    data: xr.Dataset
+    parameter: str
+    variable: str
+
+    @property
+    def values(self) -> Array:
+        """The parameter values, shape ``(n,)``."""
+        return np.asarray(self.data[self.parameter].values, dtype=float)
+
+    @property
+    def amplitude(self) -> Array:
+        """``(max - min) / 2`` of the variable per value, shape ``(n,)`` (NaN where failed)."""
+        return np.asarray(self.data["amplitude"].values, dtype=float)
+
+    def plot(self, ax: Axes | None = None, **kwargs: Any) -> list[Line2D]:
+        """Draws the amplitude against the parameter; returns the line."""
+        ax = _axes(ax)
+        lines = ax.plot(self.values, self.amplitude, **{"marker": ".", **kwargs})
+        ax.set_xlabel(self.parameter)
+        ax.set_ylabel(f"amplitude of {self.variable}")
+        return lines
+
+
+def resonance_curve(
+    params: Params | None,
+    parameter: str,
+    values: npt.ArrayLike,
+    t_span: Sequence[float],
+    *,
+    variable: str = "phi1",
+    transient: float | None = None,
+    y0: npt.ArrayLike | None = None,
+    **kwargs: Any,
+) -> ResonanceCurve:
+    """Amplitude of ``variable`` after ``transient`` against ``parameter`` (a sweep with the
+    ``extrema`` measure; other keywords go to :func:`sweep`)."""
+    ds = sweep(
+        params,
+        {parameter: values},
+        t_span,
+        y0=y0,
+        measures=("extrema",),
+        variable=variable,
+        transient=transient,
+        **kwargs,
+    )
+    return ResonanceCurve(ds, parameter, variable)
+
+
+#: Image values of the points that matched no fixed point, and of failed runs.
+NO_MATCH = -1
+FAILED = -2
+
+
+@dataclass(frozen=True, eq=False)
+class Basins:
+    """Which fixed-point configuration each point of a 2-D grid ends at.
+
+    Attributes
+    ----------
+    data : xarray.Dataset
+        The sweep (dims ``(y, x)``; variables ``attractor``, ``attractor_distance``, ...).
+    x, y : str
+        The keys of the horizontal and vertical axes.
+    labels : tuple of str
+        Configuration of each attractor id (``image`` value ``i`` is ``labels[i]``).
+    """
+
+    data: xr.Dataset
+    x: str
+    y: str
+    labels: tuple[str, ...]
+
+    @property
+    def image(self) -> npt.NDArray[np.int64]:
+        """Attractor id per point, shape ``(len(y), len(x))``: ``-1`` none, ``-2`` failed."""
+        img = np.asarray(self.data["attractor"].transpose(self.y, self.x).values, dtype=np.int64)
+        failed = self.data["status"].transpose(self.y, self.x).values != 0
+        return np.where(failed, FAILED, img)
+
+    def plot(self, ax: Axes | None = None, **kwargs: Any) -> tuple[QuadMesh, Legend]:
+        """Draws the basins as a categorical image with a legend of the configurations
+        present; returns the mesh and the legend."""
+        from matplotlib.colors import BoundaryNorm, ListedColormap
+        from matplotlib.patches import Patch
+
+        ax = _axes(ax)
+        img = self.image
+        n = len(self.labels)
+        base = [
+            "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+            "#8c564b", "#e377c2", "#bcbd22", "#17becf", "#7f7f7f",
+        ]  # fmt: skip
+        colors = ["#000000", "#ffffff", *(base[i % len(base)] for i in range(n))]
+        cmap = ListedColormap(colors)
+        norm = BoundaryNorm(np.arange(FAILED, n + 1) - 0.5, cmap.N)
+        xs = np.asarray(self.data[self.x].values, dtype=float)
+        ys = np.asarray(self.data[self.y].values, dtype=float)
+        mesh = ax.pcolormesh(xs, ys, img, cmap=cmap, norm=norm, shading="nearest", **kwargs)
+        present = sorted(set(np.unique(img).tolist()))
+        names = {FAILED: "run failed", NO_MATCH: "no fixed point reached"}
+        handles = [
+            Patch(
+                facecolor=colors[v - FAILED],
+                edgecolor="0.5",
+                label=names.get(v) or self.labels[v],
+            )
+            for v in present
+        ]
+        legend = ax.legend(handles=handles, fontsize="small", loc="best")
+        ax.set_xlabel(self.x)
+        ax.set_ylabel(self.y)
+        return mesh, legend
+
+
+def _param_key(key: str) -> bool:
+    return key in SHORTHANDS or key in _PARAM_INDEX
+
+
+def basins(
+    params: Params | None,
+    x: tuple[str, npt.ArrayLike],
+    y: tuple[str, npt.ArrayLike],
+    t_span: Sequence[float],
+    *,
+    fixed_points: Sequence[FixedPoint] | None = None,
+    attractor_tol: float = 0.05,
+    stable_only: bool = True,
+    y0: npt.ArrayLike | None = None,
+    **kwargs: Any,
+) -> Basins:
+    """Basins of attraction over a 2-D grid ``x`` x ``y`` of parameters or initial states.
+
+    Each axis is ``(key, values)``. The final state of every run is matched against the
+    (stable) fixed points: when an axis is a parameter, those of each of its values (the
+    configurations keep their labels, so e.g. "tilted left" at ``kappa = 0.35`` and at 0.36 is
+    one basin). Give ``fixed_points`` to match against a list of your own. Other keywords go to
+    :func:`sweep` (``rtol``, ``workers``, ``out``, ...).
+    """
+    for name, axis in (("x", x), ("y", y)):
+        if not (isinstance(axis, tuple) and len(axis) == 2 and isinstance(axis[0], str)):
+            raise OptionError(f"{name} must be (key, values), got {axis!r}", name)
+    (xk, xv), (yk, yv) = x, y
+    if xk == yk:
+        raise OptionError(f"x and y must be different keys, got {xk!r} twice", "y")
+    base = Params() if params is None else params
+    fps = fixed_points
+    if fps is None:
+        axes = [(k, np.atleast_1d(np.asarray(v, dtype=float))) for k, v in (x, y)]
+        pkeys = [(k, v) for k, v in axes if _param_key(k)]
+        combos: list[dict[str, float]] = [{}]
+        for k, v in pkeys:
+            combos = [{**c, k: float(val)} for c in combos for val in np.unique(v)]
+        fps = [
+            fp
+            for c in combos
+            for fp in find_fixed_points(base.replace(**c) if c else base)
+            if fp.stable or not stable_only
+        ]
+    ds = sweep(
+        base,
+        {yk: yv, xk: xv},
+        t_span,
+        y0=y0,
+        measures=("attractor",),
+        fixed_points=fps,
+        attractor_tol=attractor_tol,
+        **kwargs,
+    )
+    labels = tuple(json.loads(ds.attrs["attractor_labels"]))
+    return Basins(ds, xk, yk, labels)

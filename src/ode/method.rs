@@ -1,0 +1,82 @@
+//! The integration methods of the family, as one small enum the options, the statistics and the
+//! bindings share: which method to run, and which one a run actually used.
+//!
+//! * [`Method::Dopri5`]: Dormand & Prince 5(4), Hairer's `dopri5.f` (HNW I, Sec. II.5).
+//! * [`Method::Dop853`]: Dormand & Prince 8(5,3), Hairer's `dop853.f` (HNW I, Sec. II.10), for
+//!   tight tolerances.
+//! * [`Method::Rodas`]: the L-stable Rosenbrock method of order 4(3) of Hairer's `rodas.f`
+//!   (HNW II, Sec. VI.4), for stiff problems such as the paper's `tanh(v/eps)` friction in
+//!   stick phases.
+//! * [`Method::Auto`]: at moderate tolerances DOPRI5, continued by `Rodas` from the point where
+//!   the stiffness test says the explicit method is held back by stability (the one-way switch
+//!   in LSODA's spirit, Petzold 1983, without the switch back: in the paper's stick-slip runs
+//!   stiff phases recur, so returning would only buy new detections); at tight tolerances
+//!   DOP853 throughout, since there RODAS's order 4 needs more steps than the stability limit
+//!   costs an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the
+//!   time of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000).
+
+use std::fmt;
+
+/// Relative tolerance at or below which [`Method::Auto`] runs DOP853 (without switching to
+/// RODAS) instead of DOPRI5 (with the switch).
+///
+/// At `rtol = 1e-10` DOP853 needs 0.4 times the evaluations of DOPRI5 on the paper's Fig. 5 case;
+/// at `1e-6` the two are about even (measured 6 800 against 7 600).
+pub const AUTO_DOP853_RTOL: f64 = 1e-9;
+
+/// An integration method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Dormand-Prince 5(4) with Hairer's step control (the default).
+    #[default]
+    Dopri5,
+    /// Dormand-Prince 8(5,3) with its 7th-order dense output.
+    Dop853,
+    /// The Rosenbrock method RODAS (order 4, embedded 3, L-stable, 3rd-order dense output).
+    Rodas,
+    /// DOPRI5 switching to RODAS when the stiffness test fires, or DOP853 at tight tolerances.
+    Auto,
+}
+
+impl Method {
+    /// Every method, in the order of the documentation.
+    pub const ALL: [Method; 4] = [Self::Dopri5, Self::Dop853, Self::Rodas, Self::Auto];
+
+    /// The name used by the bindings and scene files (`"dopri5"`, `"dop853"`, `"rodas"`,
+    /// `"auto"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dopri5 => "dopri5",
+            Self::Dop853 => "dop853",
+            Self::Rodas => "rodas",
+            Self::Auto => "auto",
+        }
+    }
+
+    /// The method called `name`, or `None`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether this is an explicit Runge-Kutta method (limited by stability on stiff problems).
+    pub fn is_explicit(self) -> bool {
+        matches!(self, Self::Dopri5 | Self::Dop853)
+    }
+
+    /// The explicit method [`Method::Auto`] runs for the relative tolerances `rtol` (the
+    /// smallest one decides, since it drives the step size).
+    pub fn auto_explicit(rtol: &[f64]) -> Self {
+        let smallest = rtol.iter().copied().fold(f64::INFINITY, f64::min);
+        if smallest <= AUTO_DOP853_RTOL {
+            Self::Dop853
+        } else {
+            Self::Dopri5
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}

@@ -1,0 +1,154 @@
+//! RODAS: the L-stable, stiffly accurate Rosenbrock method of order 4(3) with a dense output of
+//! order 3 of Hairer & Wanner's `rodas.f` (HNW II, Sec. IV.7 and VI.4), for stiff problems.
+//!
+//! * [`tableau`]: the method as data (transformed form), with its structural validation;
+//! * [`step`]: the six stages of one step, [`linalg`]: the LU of `W = I/(h gamma) - J`;
+//! * [`jacobian`]: `J` and `f_t`, exact from the system or by forward differences;
+//! * [`dense`]: the interpolant of a step (`CONTRO`);
+//! * [`controller`]: `rodas.f`'s step control (Gustafsson's predictive controller);
+//! * this file: the glue to the driver ([`crate::ode::stepper::Stepper`]).
+//!
+//! A Rosenbrock method solves linear systems instead of nonlinear ones: no Newton iteration, so
+//! no convergence failures, and L-stability makes the stiff friction of the paper's stick phases
+//! (eigenvalues near `-mu N / (eps M)`, about `-4e3` to `-1e4`) cost nothing in step size. The
+//! price is that the Jacobian must be accurate; the paper's model provides it exactly.
+
+pub mod controller;
+pub mod dense;
+pub mod jacobian;
+pub mod linalg;
+pub mod step;
+pub mod tableau;
+
+use self::controller::PredictiveController;
+use self::dense::RodasSegment;
+use self::jacobian::JacobianWork;
+use self::step::{rodas_step, RodasWork};
+use self::tableau::RODAS;
+use super::method::Method;
+use super::options::Options;
+use super::stats::Stats;
+use super::step::Tolerances;
+use super::stepper::Stepper;
+use super::system::System;
+
+/// Order of the propagated solution.
+pub const ORDER: u32 = 4;
+/// Order of the embedded estimator (the controller's exponent is `1/(q+1) = 1/4`).
+pub const ERROR_ORDER: u32 = 3;
+
+/// The work buffers and interpolant of the RODAS method.
+#[derive(Debug, Clone)]
+pub(crate) struct Rodas {
+    work: RodasWork,
+    jac_work: JacobianWork,
+    seg: RodasSegment,
+    /// Whether `work.f0` is `f` at the current point.
+    f0_valid: bool,
+    /// Whether `work.jac` and `work.fx` belong to the current point.
+    jac_valid: bool,
+}
+
+impl Stepper for Rodas {
+    type Segment = RodasSegment;
+    type Control = PredictiveController;
+
+    const METHOD: Method = Method::Rodas;
+    const ORDER: u32 = ORDER;
+    const STIFF_LIMIT: Option<f64> = None;
+    // The cubic dense output loses accuracy on stiff components: restart at step ends.
+    const LAND_ON_SWITCHES: bool = true;
+
+    fn new(n: usize) -> Self {
+        Self {
+            work: RodasWork::new(n),
+            jac_work: JacobianWork::new(n),
+            seg: RodasSegment::new(n),
+            f0_valid: false,
+            jac_valid: false,
+        }
+    }
+
+    fn controller(opts: &Options) -> PredictiveController {
+        PredictiveController::new(opts.safety, opts.min_factor, opts.max_factor, ERROR_ORDER)
+    }
+
+    #[inline]
+    fn f0(&self) -> &[f64] {
+        &self.work.f0
+    }
+
+    #[inline]
+    fn f0_mut(&mut self) -> &mut [f64] {
+        // The driver fills it: from now on it is f at the current point.
+        self.f0_valid = true;
+        &mut self.work.f0
+    }
+
+    fn attempt<S: System + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        tol: &Tolerances,
+        stats: &mut Stats,
+    ) -> f64 {
+        let w = &mut self.work;
+        if !self.f0_valid {
+            sys.rhs(t, y, &mut w.f0);
+            stats.n_rhs += 1;
+            self.f0_valid = true;
+        }
+        if !self.jac_valid {
+            let jw = &mut self.jac_work;
+            jacobian::evaluate(sys, t, y, &w.f0, &mut w.jac, &mut w.fx, jw, stats);
+            w.autonomous = w.fx.iter().all(|&v| v == 0.0);
+            self.jac_valid = true;
+        }
+        stats.n_lu += 1;
+        let (err, n_rhs) = rodas_step(sys, &RODAS, t, y, h, w, tol);
+        stats.n_rhs += n_rhs;
+        err
+    }
+
+    #[inline]
+    fn accept<S: System + ?Sized>(
+        &mut self,
+        _sys: &S,
+        _t: f64,
+        _h: f64,
+        _want_h_lambda: bool,
+        _stats: &mut Stats,
+    ) -> Option<f64> {
+        // L-stable: no stability limit, nothing to test.
+        None
+    }
+
+    #[inline]
+    fn y_new(&self) -> &[f64] {
+        &self.work.y_new
+    }
+
+    fn build_segment(&mut self, t: f64, y: &[f64], h: f64, _accepted: bool) {
+        let w = &self.work;
+        self.seg.build(&RODAS, t, h, y, &w.y_new, &w.u);
+    }
+
+    #[inline]
+    fn segment(&self) -> &RodasSegment {
+        &self.seg
+    }
+
+    #[inline]
+    fn advance(&mut self) {
+        // No FSAL stage: the next step evaluates f and J at its start.
+        self.f0_valid = false;
+        self.jac_valid = false;
+    }
+
+    #[inline]
+    fn restart(&mut self) {
+        self.jac_valid = false;
+    }
+}

@@ -1,0 +1,192 @@
+//! RODAS: convergence orders (4 at the nodes, a dense output of order 3), its cost on stiff
+//! problems (where an explicit method is held back by stability), the exact Jacobian against the
+//! finite-difference fallback, and its work counters (`NFCN`, `NJAC`, `NDEC` of `rodas.f`).
+
+mod common;
+#[path = "common/orders.rs"]
+mod orders;
+
+use common::{
+    log_log_slope, max_abs_diff, run_steps, sci, tol_options, ExpSin, Oscillator, StiffLinear,
+    VanDerPol,
+};
+use orders::{halvings, local_dense_errors, node_and_interior_errors, slopes};
+use stickslip::ode::{Method, Options, Status, System};
+
+const M: Method = Method::Rodas;
+
+fn opts(tol: f64) -> Options {
+    Options {
+        rtol: vec![tol],
+        atol: vec![tol],
+        max_steps: 10_000_000,
+        ..Options::for_method(M)
+    }
+}
+
+/// Prothero-Robinson `y' = -lambda (y - cos t) - sin t` (solution `cos t`) with its exact
+/// Jacobian and time derivative.
+struct Prothero {
+    lambda: f64,
+}
+
+impl System for Prothero {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        dydt[0] = -self.lambda * (y[0] - t.cos()) - t.sin();
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
+        jac[0] = -self.lambda;
+        true
+    }
+    fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt[0] = -self.lambda * t.sin() - t.cos();
+        true
+    }
+}
+
+/// The harmonic oscillator with its (constant) Jacobian, autonomous.
+struct ExactOscillator;
+
+impl System for ExactOscillator {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        Oscillator.rhs(t, y, dydt);
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
+        jac.copy_from_slice(&[0.0, 1.0, -1.0, 0.0]);
+        true
+    }
+    fn time_derivative(&self, _t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt.fill(0.0);
+        true
+    }
+}
+
+#[test]
+fn fixed_step_order_4_with_finite_difference_jacobians() {
+    // y' = y cos t is non-autonomous: both J and f_t come from differences.
+    let hs = halvings(0.2);
+    let (e, m) = node_and_interior_errors(M, &ExpSin, (0.0, 6.0), &[1.0], &hs, |t| {
+        vec![ExpSin::exact(t)]
+    });
+    let (p_end, p_mid) = slopes("rodas y' = y cos t", &hs, &e, &m);
+    assert!((3.7..=4.4).contains(&p_end), "node order {p_end}");
+    assert!(p_mid >= 3.6, "interior order {p_mid}");
+}
+
+#[test]
+fn fixed_step_order_4_with_the_exact_jacobian() {
+    let hs = halvings(0.4);
+    let (e, m) =
+        node_and_interior_errors(M, &ExactOscillator, (0.0, 12.0), &[0.0, 1.0], &hs, |t| {
+            Oscillator::exact(t).to_vec()
+        });
+    let (p_end, p_mid) = slopes("rodas oscillator", &hs, &e, &m);
+    assert!((3.7..=4.4).contains(&p_end), "node order {p_end}");
+    assert!(p_mid >= 3.6, "interior order {p_mid}");
+}
+
+#[test]
+fn the_dense_output_has_order_3() {
+    let hs = halvings(0.4);
+    let err = local_dense_errors(
+        M,
+        &ExactOscillator,
+        0.3,
+        &Oscillator::exact(0.3),
+        &hs,
+        |t| Oscillator::exact(t).to_vec(),
+    );
+    let p = log_log_slope(&hs, &err);
+    eprintln!("rodas local dense errors {} slope {p:.3}", sci(&err));
+    assert!(
+        p >= 3.7,
+        "local dense-output order {p} (a continuous extension of order 3)"
+    );
+}
+
+#[test]
+fn a_very_stiff_relaxation_takes_few_steps() {
+    // y' = -1e6 (y - cos t) - sin t: an explicit method needs |h| < 3.3e-6, 3 million steps for
+    // these 10 s (see tests/ode_stiffness.rs for DOPRI5 at lambda = 1e4).
+    for tol in [1e-4, 1e-6, 1e-8] {
+        let sol = run_steps(&Prothero { lambda: 1e6 }, (0.0, 10.0), &[1.0], &opts(tol));
+        assert_eq!(sol.outcome, Ok(Status::Finished));
+        let err = (0..sol.t.len())
+            .map(|i| (sol.y_at(i)[0] - sol.t[i].cos()).abs())
+            .fold(0.0, f64::max);
+        eprintln!("lambda 1e6, tol {tol:e}: {} max error {err:.1e}", sol.stats);
+        assert!(err <= 10.0 * tol, "error {err:e} at tol {tol:e}");
+        assert!(sol.stats.n_steps < 400, "{}", sol.stats);
+        assert!(sol.stats.n_stiff == 0 && sol.stiff_spans.is_empty());
+    }
+}
+
+#[test]
+fn van_der_pol_with_mu_1000_is_cheap_for_rodas_and_dear_for_dopri5() {
+    let vdp = VanDerPol { mu: 1000.0 };
+    let span = (0.0, 3000.0);
+    let rodas = run_steps(&vdp, span, &[2.0, 0.0], &opts(1e-6));
+    assert_eq!(rodas.outcome, Ok(Status::Finished));
+    let explicit = run_steps(
+        &vdp,
+        span,
+        &[2.0, 0.0],
+        &Options {
+            max_steps: 10_000_000,
+            ..tol_options(1e-6)
+        },
+    );
+    assert_eq!(explicit.outcome, Ok(Status::Finished));
+    eprintln!(
+        "VdP mu=1000: rodas {}; dopri5 {}",
+        rodas.stats, explicit.stats
+    );
+    // Same solution (the relaxation oscillation has period ~1614).
+    let diff = max_abs_diff(rodas.y_last().unwrap(), explicit.y_last().unwrap());
+    assert!(diff < 1e-2, "end states differ by {diff:e}");
+    assert!(rodas.stats.n_steps * 50 < explicit.stats.n_steps);
+    assert!(explicit.stats.n_stiff >= 1 && !explicit.stiff_spans.is_empty());
+}
+
+#[test]
+fn the_exact_jacobian_and_finite_differences_agree() {
+    let tol = 1e-8;
+    let exact = run_steps(&Prothero { lambda: 1e3 }, (0.0, 5.0), &[1.0], &opts(tol));
+    let fd = run_steps(&StiffLinear { lambda: 1e3 }, (0.0, 5.0), &[1.0], &opts(tol));
+    for sol in [&exact, &fd] {
+        assert_eq!(sol.outcome, Ok(Status::Finished));
+        assert!((sol.y_last().unwrap()[0] - 5f64.cos()).abs() < 10.0 * tol);
+    }
+    let (e, f) = (exact.stats, fd.stats);
+    eprintln!("exact J: {e}\nfinite differences: {f}");
+    // Differences cost n + 1 = 2 evaluations per Jacobian; the steps are nearly the same.
+    assert_eq!(e.n_jac, e.n_accepted);
+    assert_eq!(f.n_jac, f.n_accepted);
+    assert!(e.n_steps.abs_diff(f.n_steps) <= e.n_steps / 20);
+    assert_eq!(
+        f.n_rhs,
+        2 + 5 * f.n_steps + (f.n_accepted - 1) + 2 * f.n_jac
+    );
+}
+
+#[test]
+fn counters_follow_rodas_f() {
+    let sol = run_steps(&ExactOscillator, (0.0, 20.0), &[0.0, 1.0], &opts(1e-7));
+    let s = sol.stats;
+    eprintln!("{s}");
+    assert_eq!(s.method, M);
+    // f0 and HINIT, five per attempt, f at every new step start after the first.
+    assert_eq!(s.n_rhs, 2 + 5 * s.n_steps + (s.n_accepted - 1));
+    // One Jacobian per step (kept across rejections), one LU per attempt.
+    assert_eq!(s.n_jac, s.n_accepted);
+    assert_eq!(s.n_lu, s.n_steps);
+    assert!(s.n_rejected <= s.n_steps / 4);
+    let err = max_abs_diff(sol.y_last().unwrap(), &Oscillator::exact(20.0));
+    assert!(err < 1e-4, "{err:e}");
+}
