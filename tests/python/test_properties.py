@@ -24,10 +24,15 @@ import stickslip
 from stickslip import InputError, IntegrationError, Params, simulate
 from stickslip.scenes import SceneError, load_scene
 
+# No example database: a run leaves no .hypothesis folder behind, and CI starts fresh each time.
 settings.register_profile(
-    "ci", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    "ci",
+    max_examples=60,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
 )
-settings.register_profile("thorough", max_examples=2000, deadline=None)
+settings.register_profile("thorough", max_examples=2000, deadline=None, database=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 KEYS = (*stickslip.PARAM_NAMES, *stickslip.SHORTHANDS)
