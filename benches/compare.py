@@ -16,9 +16,9 @@ What is measured
 ----------------
 * Wall time of the call as users make it (default output: every step, no ``t_eval``, no dense
   output), ``time.perf_counter``; median of ``--reps-ours`` repetitions for ``simulate``
-  (default 11, 5 with ``--quick``) and of ``--reps-scipy`` for each ``solve_ivp`` method
+  (default 31, 5 with ``--quick``) and of ``--reps-scipy`` for each ``solve_ivp`` method
   (default 5, 3 with ``--quick``), after one untimed run of each.
-* Right-hand-side evaluations (``nfev``) and steps of the timed run.
+* Right-hand-side evaluations (``nfev``) and accepted steps of the timed run.
 * Error: a separate run with identical settings plus ``dense_output=True``, evaluated at 201
   uniform times in [0, 20] by each solver's own interpolant (the step sequence is the one of the
   timed run: checked through the output times / step counts), compared with a reference
@@ -192,7 +192,7 @@ def run_ours(params, rtol, atol, t_eval, reps, ref) -> Row:
         atol,
         times,
         sol.nfev,
-        sol.stats.n_steps,
+        sol.stats.n_accepted,
         max_pos_error(ev.sol(t_eval), ref),
     )
 
@@ -269,7 +269,7 @@ HEADER = [
     "min [ms]",
     "reps",
     "nfev",
-    "steps",
+    "accepted steps",
     "us/nfev",
     "max pos. error",
     "time / ours",
@@ -336,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
         "--no-numpy", action="store_true", help="skip solve_ivp with the NumPy-port rhs"
     )
     args = ap.parse_args(argv)
-    reps_ours = args.reps_ours or (5 if args.quick else 11)
+    reps_ours = args.reps_ours or (5 if args.quick else 31)
     reps_scipy = args.reps_scipy or (3 if args.quick else 5)
     if reps_ours < 5 or reps_scipy < 3:
         ap.error("need at least 5 repetitions for simulate and 3 for scipy")
@@ -459,7 +459,7 @@ def main(argv: list[str] | None = None) -> int:
                 "min_s",
                 "reps",
                 "nfev",
-                "steps",
+                "accepted_steps",
                 "max_pos_error",
                 "time_over_ours",
             ]

@@ -7,16 +7,16 @@
 //! * `scene/fig11_rtol1e-6`: the Fig. 11 case (`m = 0.1`, `kappa = 0.35`, `v_dr = 0.01`), whose
 //!   stick phases bound the explicit step by stability (about 77 000 steps);
 //! * `step/*`: one `rk_step` (six rhs evaluations and the stage combinations) at a representative
-//!   state, the error norm, the dense-output coefficients, and six bare rhs calls for reference.
+//!   state, the error norm, the dense-output coefficients, and six independent rhs calls.
 //!
 //! Tolerances: `atol = 1e-3 rtol` everywhere (1e-9 with rtol 1e-6, 1e-13 with rtol 1e-10), the
 //! pairing `benches/compare.py` uses; other options are the driver's defaults (as in
 //! `stickslip.simulate`).
 //!
 //! After criterion, an overhead report (skipped under `cargo test` and when
-//! `STICKSLIP_BENCH_NO_REPORT` is set) times each run against the same number of rhs
-//! evaluations at exactly the states the run visited (recorded once), interleaved, medians:
-//! `overhead = (run time - n_rhs * rhs time) / run time` (target <= 30 %).
+//! `STICKSLIP_BENCH_NO_REPORT` is set) gives `overhead = (run time - n_rhs * rhs time) / run
+//! time` (target <= 30 %) with three estimates of the rhs time inside a run, each measured right
+//! after the run it is compared with (see [`overhead_report`]).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -27,7 +27,7 @@ use stickslip::ode::step::{error_norm, rk_step, StepWork, Tolerances};
 use stickslip::ode::{DenseSegment, System, DOPRI5};
 
 mod common;
-use common::{fig11_params, options, recorded_run, run, Y_SLIP};
+use common::{fig11_params, options, recorded_run, run, run_system, Y_SLIP};
 
 /// A typical accepted step of the default case at rtol 1e-6 (20 s / 1213 steps).
 const H_STEP: f64 = 0.0165;
@@ -152,93 +152,131 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// Times each run against `n_rhs` evaluations of the rhs at the states the run visited.
+/// The model with one more rhs evaluation per call, made to wait for the first one's output
+/// (`y + 0 * f`, the 0 hidden from the compiler) as a Runge-Kutta stage waits for the previous
+/// one; with `SECOND = false` only the wait is done. Both give the plain run's steps exactly.
+struct Extra<const SECOND: bool> {
+    sys: StickSlip,
+    zero: f64,
+}
+
+impl<const SECOND: bool> System for Extra<SECOND> {
+    fn dim(&self) -> usize {
+        N_STATES
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.sys.rhs(t, y, dydt);
+        let mut y2 = [0.0; N_STATES];
+        for ((a, yi), di) in y2.iter_mut().zip(y).zip(dydt.iter()) {
+            *a = yi + self.zero * di;
+        }
+        if SECOND {
+            self.sys.rhs(t, &y2, dydt);
+        } else {
+            black_box(&y2);
+        }
+    }
+    fn n_switches(&self) -> usize {
+        self.sys.n_switches()
+    }
+    fn switches(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.sys.switches(t, y, out);
+    }
+    fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
+        self.sys.check_state(t, y)
+    }
+}
+
+fn secs(f: impl FnOnce()) -> f64 {
+    let t0 = Instant::now();
+    f();
+    t0.elapsed().as_secs_f64()
+}
+
+/// `overhead = (run - n_rhs * rhs) / run` with three estimates of the time of one rhs, each
+/// timed right after the plain run in every round (medians over the rounds, of the per-round
+/// overheads; `ns/step = overhead * run / steps`):
+///
+/// * isolated: the rhs at the states the run visited (recorded once), back to back, as a
+///   criterion loop measures it (consecutive calls can overlap in the CPU);
+/// * chained: the same, each input made to wait for the previous output (+16 multiply-adds);
+/// * in situ: the run with one extra, dependent rhs per call minus the run with the dependency
+///   only: what one more rhs costs inside the driver, where it partly overlaps with the
+///   driver's own work (so this estimate of the rhs is the lowest, of the overhead the highest).
 fn overhead_report() {
     println!();
-    println!("Integrator overhead: (run - n_rhs * rhs) / run, rhs timed at the states the run");
-    println!("visited, right after each run; run and ns/rhs are medians over the rounds, the");
-    println!("overhead is the median of the per-round values, ns/step = overhead * run / steps.");
+    println!("Integrator overhead = (run - n_rhs * rhs) / run; medians over the rounds of the");
+    println!("per-round values; rhs time estimated isolated / chained / in situ (see scene.rs).");
     println!(
-        "Throughput: rhs over the recorded states back to back (what a criterion loop measures);"
+        "{:<18} {:>7} {:>6} {:>9} | {:>15} | {:>15} | {:>15} | {:>8}",
+        "case", "n_rhs", "steps", "run [ms]", "isolated", "chained", "in situ", "ns/step"
     );
-    println!("chained: each rhs input depends on the previous output, as inside a step (+16 FMA).");
-    println!("{:<43} | {:^25} | {:^25}", "", "throughput", "chained");
     println!(
-        "{:<18} {:>7} {:>6} {:>9} | {:>7} {:>8} {:>8} | {:>7} {:>8} {:>8}",
-        "case",
-        "n_rhs",
-        "steps",
-        "run [ms]",
-        "ns/rhs",
-        "overhead",
-        "ns/step",
-        "ns/rhs",
-        "overhead",
-        "ns/step"
+        "{:<43} | {:>15} | {:>15} | {:>15} | {:>8}",
+        "", "ns/rhs  ovhd", "ns/rhs  ovhd", "ns/rhs  ovhd", "(chain)"
     );
+    let zero = black_box(0.0);
     for case in cases() {
         let sys = StickSlip::new(case.params).expect("valid parameters");
         let opts = options(case.rtol);
         let (sol, states) = recorded_run(&sys, &opts);
-        let mut t_run = Vec::with_capacity(case.reps);
-        let mut t_rhs = Vec::with_capacity(case.reps);
-        let mut t_chain = Vec::with_capacity(case.reps);
-        let (mut ov_rhs, mut ov_chain) = (Vec::new(), Vec::new());
+        let n_rhs = sol.stats.n_rhs as f64;
+        let steps = sol.stats.n_steps;
+        let twice = Extra::<true> { sys, zero };
+        let wait = Extra::<false> { sys, zero };
+        assert_eq!(run_system(&twice, &opts).stats.n_rhs, sol.stats.n_rhs);
         let mut d = [0.0; N_STATES];
         let mut y_in = [0.0; N_STATES];
-        let zero = black_box(0.0);
-        // One untimed round of each first, to warm caches and the allocator.
+        // Per round: run, isolated rhs, chained rhs, run with the extra rhs, run with the wait.
+        let mut rounds: Vec<[f64; 5]> = Vec::with_capacity(case.reps);
         for rep in 0..=case.reps {
-            let t0 = Instant::now();
-            let s = run(black_box(&sys), black_box(&opts));
-            let dt_run = t0.elapsed().as_secs_f64();
-            black_box(&s);
-            drop(s);
-            let t0 = Instant::now();
-            for y in black_box(&states) {
-                rhs(black_box(&sys.params), y, &mut d);
-                black_box(&d);
-            }
-            let dt_rhs = t0.elapsed().as_secs_f64();
-            // The same evaluations chained: each input waits for the previous output, as the
-            // stages of a step do (`+ 0 * f`, the 0 hidden from the compiler).
-            let t0 = Instant::now();
-            for y in black_box(&states) {
-                for ((a, yi), di) in y_in.iter_mut().zip(y).zip(&d) {
-                    *a = yi + zero * di;
-                }
-                rhs(black_box(&sys.params), &y_in, &mut d);
-            }
-            black_box(&d);
-            let dt_chain = t0.elapsed().as_secs_f64();
+            let r = [
+                secs(|| drop(black_box(run(black_box(&sys), &opts)))),
+                secs(|| {
+                    for y in black_box(&states) {
+                        rhs(black_box(&sys.params), y, &mut d);
+                        black_box(&d);
+                    }
+                }),
+                secs(|| {
+                    for y in black_box(&states) {
+                        for ((a, yi), di) in y_in.iter_mut().zip(y).zip(&d) {
+                            *a = yi + zero * di;
+                        }
+                        rhs(black_box(&sys.params), &y_in, &mut d);
+                    }
+                    black_box(&d);
+                }),
+                secs(|| drop(black_box(run_system(black_box(&twice), &opts)))),
+                secs(|| drop(black_box(run_system(black_box(&wait), &opts)))),
+            ];
+            // The first round only warms caches and the allocator.
             if rep > 0 {
-                t_run.push(dt_run);
-                t_rhs.push(dt_rhs);
-                t_chain.push(dt_chain);
-                ov_rhs.push((dt_run - dt_rhs) / dt_run);
-                ov_chain.push((dt_run - dt_chain) / dt_run);
+                rounds.push(r);
             }
         }
-        let (run_s, rhs_s) = (median(&mut t_run), median(&mut t_rhs));
-        let chain_s = median(&mut t_chain);
-        // Overheads as medians of the per-round values (run and rhs timed back to back), which
-        // a change of the machine's load between rounds does not bias.
-        let (ov_r, ov_c) = (median(&mut ov_rhs), median(&mut ov_chain));
-        let n_rhs = sol.stats.n_rhs;
-        let steps = sol.stats.n_steps;
-        let per_step = |ov: f64| ov * run_s / steps as f64 * 1e9;
+        let med = |f: &dyn Fn(&[f64; 5]) -> f64| {
+            let mut v: Vec<f64> = rounds.iter().map(f).collect();
+            median(&mut v)
+        };
+        let run_s = med(&|r| r[0]);
+        let iso = (med(&|r| r[1]) / n_rhs, med(&|r| (r[0] - r[1]) / r[0]));
+        let chain = (med(&|r| r[2]) / n_rhs, med(&|r| (r[0] - r[2]) / r[0]));
+        let situ = (
+            med(&|r| r[3] - r[4]) / n_rhs,
+            med(&|r| (r[0] - (r[3] - r[4])) / r[0]),
+        );
+        let cell = |(t, o): (f64, f64)| format!("{:>6.1} {:>6.1}%", t * 1e9, o * 100.0);
         println!(
-            "{:<18} {:>7} {:>6} {:>9.3} | {:>7.1} {:>7.1}% {:>8.0} | {:>7.1} {:>7.1}% {:>8.0}",
+            "{:<18} {:>7} {:>6} {:>9.3} | {:>15} | {:>15} | {:>15} | {:>8.0}",
             case.name,
-            n_rhs,
+            sol.stats.n_rhs,
             steps,
             run_s * 1e3,
-            rhs_s / n_rhs as f64 * 1e9,
-            ov_r * 100.0,
-            per_step(ov_r),
-            chain_s / n_rhs as f64 * 1e9,
-            ov_c * 100.0,
-            per_step(ov_c),
+            cell(iso),
+            cell(chain),
+            cell(situ),
+            chain.1 * run_s / steps as f64 * 1e9,
         );
     }
 }

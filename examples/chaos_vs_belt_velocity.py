@@ -15,7 +15,7 @@ well above both.
 
 Usage::
 
-    python examples/chaos_vs_belt_velocity.py            # ~1-2 min on 2 cores
+    python examples/chaos_vs_belt_velocity.py            # 20-50 s on 2 cores
     python examples/chaos_vs_belt_velocity.py --quick    # ~20 s, coarser
     python examples/chaos_vs_belt_velocity.py --friction switch   # exact friction, ~5x faster
 """

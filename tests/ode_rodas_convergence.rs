@@ -127,6 +127,38 @@ fn a_very_stiff_relaxation_takes_few_steps() {
     }
 }
 
+/// The brief's `y' = -lambda (y - cos t)`: from `y(0) = 1` the solution is
+/// `(lambda^2 cos t + lambda sin t) / (lambda^2 + 1) + e^(-lambda t) / (lambda^2 + 1)`.
+struct Relaxation {
+    lambda: f64,
+}
+
+impl System for Relaxation {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        dydt[0] = -self.lambda * (y[0] - t.cos());
+    }
+}
+
+#[test]
+fn the_relaxation_with_lambda_1e6_takes_few_steps_even_with_finite_differences() {
+    let lambda = 1e6;
+    let sys = Relaxation { lambda };
+    let sol = run_steps(&sys, (0.0, 10.0), &[1.0], &opts(1e-6));
+    assert_eq!(sol.outcome, Ok(Status::Finished));
+    let l2 = lambda * lambda;
+    let exact =
+        |t: f64| (l2 * t.cos() + lambda * t.sin()) / (l2 + 1.0) + (-lambda * t).exp() / (l2 + 1.0);
+    let err = (0..sol.t.len())
+        .map(|i| (sol.y_at(i)[0] - exact(sol.t[i])).abs())
+        .fold(0.0, f64::max);
+    eprintln!("y' = -1e6 (y - cos t): {} max error {err:.1e}", sol.stats);
+    assert!(err < 1e-5, "error {err:e}");
+    assert!(sol.stats.n_steps < 100, "{}", sol.stats);
+}
+
 #[test]
 fn van_der_pol_with_mu_1000_is_cheap_for_rodas_and_dear_for_dopri5() {
     let vdp = VanDerPol { mu: 1000.0 };

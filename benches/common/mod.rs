@@ -55,6 +55,11 @@ pub fn options(rtol: f64) -> Options {
 
 /// One whole run as a user makes it: zero initial state, output at every step, no events.
 pub fn run(sys: &StickSlip, opts: &Options) -> Solution {
+    run_system(sys, opts)
+}
+
+/// [`run`] for any system of the model's dimension (a wrapper of the model).
+pub fn run_system<S: System>(sys: &S, opts: &Options) -> Solution {
     solve(
         sys,
         (0.0, T_END),

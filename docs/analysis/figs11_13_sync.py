@@ -99,7 +99,8 @@ def main() -> None:
     fig.savefig(out, dpi=100)
     print(f"wrote {out}")
     print(
-        "| v_dr [m/s] | in phase, t < 100 s | PLV, t < 100 s | in / anti, t > 250 s | PLV, t > 250 s"
+        "| v_dr [m/s] | in phase, t < 100 s | PLV, t < 100 s | in / anti, t > 250 s"
+        " | PLV, t > 250 s"
         " | alternations (first) | beat of E1 - E2 [s] (amplitude [mJ]) | phase drift [Hz]"
         " | x1 peak | phi1 peaks"
         " | phi2 peak | linear beat at tilted-left point [s] (mu_st = 0) |"

@@ -25,7 +25,8 @@ from .errors import (
 )
 from .events import QUANTITY_NAMES, Event
 from .fixed_points import FixedPoint, fixed_point_near, fixed_points, format_table, jacobian
-from .lyapunov import lyapunov, lyapunov_map
+from .lyapunov import lyapunov
+from .lyapunov_map import lyapunov_map
 from .nondimensional import nondimensionalize, simulate_dimensionless
 from .params import PARAM_NAMES, SHORTHANDS, Params, param_info
 from .poincare import periodic_orbit, poincare

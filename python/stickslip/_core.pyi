@@ -7,6 +7,7 @@ import numpy.typing as npt
 
 __all__ = [
     "FRICTION_LAWS",
+    "MAX_EVENT_SCAN",
     "METHODS",
     "MODE_QUANTITY_NAMES",
     "OBSERVABLE_NAMES",
@@ -39,6 +40,7 @@ OBSERVABLE_NAMES: list[str]
 OBSERVABLE_UNITS: list[str]
 MODE_QUANTITY_NAMES: list[str]
 FRICTION_LAWS: list[str]
+MAX_EVENT_SCAN: int
 METHODS: list[str]
 
 @final

@@ -201,7 +201,8 @@ def simulate(
     stop_on_stiffness : bool
         Raise :class:`~stickslip.errors.StiffnessError` when the test fires.
     event_scan : int
-        Sub-intervals per step on which events are sampled (more finds closer crossings).
+        Sub-intervals per step on which events and the switching functions are sampled (more
+        finds crossings closer together); from 1 to ``MAX_EVENT_SCAN`` (1000).
     friction : {"tanh", "switch"}
         Friction law. ``"tanh"`` (default) is the paper's Eq. (3), ``sign(v_rel)`` regularised
         by ``tanh(v_rel / eps)``. ``"switch"`` is the exact sign with event-driven stick, slip
@@ -260,17 +261,17 @@ def simulate(
     atol_l = _tolerance("atol", atol)
     _positive("max_step", max_step, allow_inf=True)
     _positive("first_step", first_step, allow_none=True)
-    for name, value, least in (
-        ("max_steps", max_steps, 1),
-        ("stiffness_interval", stiffness_interval, 0),
-        ("event_scan", event_scan, 1),
+    for name, value, least, most in (
+        ("max_steps", max_steps, 1, _U64_MAX),
+        ("stiffness_interval", stiffness_interval, 0, _U64_MAX),
+        ("event_scan", event_scan, 1, _core.MAX_EVENT_SCAN),
     ):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
             raise OptionError(f"{name} must be an integer, got {value!r}", name)
         if value < least:
             raise OptionError(f"{name} must be at least {least}, got {value!r}", name)
-        if value > _U64_MAX:
-            raise OptionError(f"{name} must be at most 2**64 - 1, got {value!r}", name)
+        if value > most:
+            raise OptionError(f"{name} must be at most {most}, got {value!r}", name)
     if not isinstance(friction, str) or friction not in _core.FRICTION_LAWS:
         raise OptionError(
             f"friction must be one of {', '.join(map(repr, _core.FRICTION_LAWS))}, "

@@ -40,9 +40,11 @@ STATUS_NAMES: dict[int, str] = dict(_core.sweep_statuses())
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
 
 
-def _int(name: str, value: object, least: int) -> int:
+def _int(name: str, value: object, least: int, most: int = 2**64 - 1) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
         raise OptionError(f"{name} must be an integer >= {least}, got {value!r}", name)
+    if value > most:
+        raise OptionError(f"{name} must be at most {most}, got {value!r}", name)
     return int(value)
 
 
@@ -188,12 +190,12 @@ def make_plan(
         "atol": _tolerance("atol", atol),
         "max_step": float(max_step),
     }
-    for name, value, least in (
-        ("max_steps", max_steps, 1),
-        ("event_scan", event_scan, 1),
-        ("stiffness_interval", stiffness_interval, 0),
+    for name, value, least, most in (
+        ("max_steps", max_steps, 1, 2**64 - 1),
+        ("event_scan", event_scan, 1, _core.MAX_EVENT_SCAN),
+        ("stiffness_interval", stiffness_interval, 0, 2**64 - 1),
     ):
-        options[name] = _int(name, value, least)
+        options[name] = _int(name, value, least, most)
     return SweepPlan(
         params=params,
         y0=_state(y0, "y0"),

@@ -14,8 +14,8 @@
 //! times the state.
 
 use super::error::AnalysisError;
-use super::lyapunov::{add_stats, advance, piece_options, pseudo_random, step_hint};
 use super::pair::Pair;
+use super::pieces::{add_stats, advance, piece_options, pseudo_random, step_hint};
 use crate::ode::{self, Interrupt, Options, Output, Stats, System};
 
 /// Options of [`largest_exponent_divergence`].

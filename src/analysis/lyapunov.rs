@@ -21,8 +21,9 @@
 use super::error::AnalysisError;
 use super::gram_schmidt::{orthonormalize, reseed};
 use super::jacobian::Jacobian;
+use super::pieces::{add_stats, advance, piece_options, pseudo_random, step_hint};
 use super::variational::Variational;
-use crate::ode::{self, Interrupt, Options, Output, Solution, Stats, System};
+use crate::ode::{self, Interrupt, Options, Output, Stats};
 
 /// Shortest interval, relative to `1 + |t|`, to which the adaptive interval may shrink.
 const MIN_INTERVAL_REL: f64 = 1e-12;
@@ -98,87 +99,6 @@ pub struct LyapunovResult {
     pub n_unresolved: u64,
     /// Work of all integrations together.
     pub stats: Stats,
-}
-
-/// Deterministic pseudo-random numbers in `(-1, 1)` (SplitMix64, Steele, Lea & Flood, OOPSLA
-/// 2014): a generic, reproducible start for the tangent vectors, which must not lie in any
-/// invariant subspace of the linearised flow.
-pub(crate) fn pseudo_random(count: usize, seed: u64) -> Vec<f64> {
-    let mut state = seed;
-    (0..count)
-        .map(|_| {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        })
-        .collect()
-}
-
-/// Adds the counters of `b` to `a`.
-pub(crate) fn add_stats(a: &mut Stats, b: &Stats) {
-    a.n_rhs += b.n_rhs;
-    a.n_steps += b.n_steps;
-    a.n_accepted += b.n_accepted;
-    a.n_rejected += b.n_rejected;
-    a.n_stiff += b.n_stiff;
-    a.n_switches += b.n_switches;
-    if a.stiff_at.is_none() {
-        a.stiff_at = b.stiff_at;
-    }
-}
-
-/// The integrator options for one piece of a longer run: the remaining step budget, and the
-/// last step size as the first one (so that the piece does not start with `HINIT`).
-pub(crate) fn piece_options(base: &Options, used: u64, first_step: Option<f64>) -> Options {
-    let mut o = base.clone();
-    o.max_steps = base.max_steps.saturating_sub(used).max(1);
-    if base.first_step.is_none() {
-        o.first_step = first_step;
-    }
-    o
-}
-
-/// The step size to start the next piece of a longer run with, from a piece run with
-/// [`Output::Steps`]: its largest step other than the last, which is usually clipped to the end
-/// of the piece. A piece of a single (clipped) step says nothing new, so the `previous` hint is
-/// kept; without one, that step is used.
-pub(crate) fn step_hint(sol: &Solution, previous: Option<f64>) -> Option<f64> {
-    let t = &sol.t;
-    let m = t.len();
-    if m >= 3 {
-        let h = t[..m - 1]
-            .windows(2)
-            .map(|w| (w[1] - w[0]).abs())
-            .fold(0.0_f64, f64::max);
-        if h > 0.0 {
-            return Some(h);
-        }
-    }
-    previous.or_else(|| (m == 2).then(|| (t[1] - t[0]).abs()).filter(|h| *h > 0.0))
-}
-
-/// Integrates `sys` over `span` from `y0` and returns its final state; adds the work to
-/// `stats`.
-pub(crate) fn advance<S: System + ?Sized>(
-    sys: &S,
-    span: (f64, f64),
-    y0: &[f64],
-    opts: &Options,
-    stats: &mut Stats,
-    interrupt: Interrupt<'_>,
-) -> Result<(Vec<f64>, Option<f64>), AnalysisError> {
-    let o = piece_options(opts, stats.n_steps, None);
-    let sol = ode::solve(sys, span, y0, &o, &Output::Steps, &[], false, interrupt)?;
-    add_stats(stats, &sol.stats);
-    sol.outcome.clone()?;
-    let y = sol
-        .y_last()
-        .map(<[f64]>::to_vec)
-        .unwrap_or_else(|| y0.to_vec());
-    Ok((y, step_hint(&sol, None)))
 }
 
 /// Checks `opts` for a system of dimension `n` over `t_span`.

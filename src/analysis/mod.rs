@@ -17,6 +17,7 @@
 //! * [`lyapunov`](mod@lyapunov): Benettin's method for the `k` largest exponents;
 //! * [`pair`], [`divergence`]: the two-trajectory estimate of the largest exponent;
 //! * [`section`]: returns of a trajectory to a Poincare section;
+//! * [`pieces`]: a long integration run in pieces (one step budget, step size carried over);
 //! * [`monodromy`], [`shooting`]: the flow's derivative over a time span, and periodic orbits by
 //!   Newton's method on the return map, with their Floquet multipliers;
 //! * [`stick_slip`]: all of the above for the paper's model with either friction law;
@@ -32,6 +33,7 @@ pub mod lyapunov;
 pub mod map;
 pub mod monodromy;
 pub mod pair;
+pub mod pieces;
 pub mod saltation;
 pub mod section;
 pub mod shooting;

@@ -7,7 +7,7 @@
 
 use super::error::AnalysisError;
 use super::jacobian::Jacobian;
-use super::lyapunov::{add_stats, piece_options};
+use super::pieces::{add_stats, piece_options};
 use super::variational::Variational;
 use crate::ode::{self, Interrupt, Options, Output, Stats};
 

@@ -9,7 +9,7 @@
 //! fast orbit does not cost the whole allowed horizon.
 
 use super::error::AnalysisError;
-use super::lyapunov::{add_stats, piece_options, step_hint};
+use super::pieces::{add_stats, piece_options, step_hint};
 use crate::ode::{self, Event, Interrupt, Options, Output, Stats, System};
 
 /// Relative distance from the start below which a crossing is the starting point itself.

@@ -27,8 +27,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::error::AnalysisError;
 use super::jacobian::Jacobian;
-use super::lyapunov::add_stats;
 use super::monodromy::{flow_derivative, FlowDerivative};
+use super::pieces::add_stats;
 use super::section::returns;
 use crate::ode::{Event, Interrupt, Options, Stats};
 

@@ -8,7 +8,8 @@
 //! the end of an accepted step (surfaces, events, output) to `step_end.rs`; the input is checked
 //! by `input.rs`, the phases of a run (one method, or `auto`'s two) are `phases.rs`. This file
 //! only sequences them and keeps the books. Nothing in the loop allocates except the growth of the
-//! output arrays themselves.
+//! output arrays and of the list of stiff spans (RODAS's linear algebra too, for the model's 16
+//! states; see `rodas/linalg.rs`).
 
 use super::controller::{Control, Decision};
 use super::dense::DenseOutput;

@@ -37,7 +37,7 @@ pub use error::{Failure, FailureKind, InputError, OptionsError};
 pub use events::{Direction, Event};
 pub use interpolant::{DenseKind, Interpolant};
 pub use method::Method;
-pub use options::Options;
+pub use options::{Options, MAX_EVENT_SCAN};
 pub use solution::{EventRecord, Output, Solution, Status};
 pub use stats::Stats;
 pub use system::System;

@@ -44,9 +44,16 @@ pub struct Options {
     /// user of the paper's stick-slip model usually wants the answer anyway.
     pub stop_on_stiffness: bool,
     /// Number of equal sub-intervals of each step on which event and switching functions are
-    /// sampled, so that two crossings inside one step are both seen. Default `4`.
+    /// sampled, so that two crossings inside one step are both seen. Default `4`, at most
+    /// [`MAX_EVENT_SCAN`].
     pub event_scan: usize,
 }
+
+/// Largest `event_scan`. Each sub-interval costs one dense-output evaluation of every event and
+/// switching function, on every step; beyond a thousand the scan costs more than the step and
+/// finds nothing a finer `max_step` would not, and an unbounded count from a user would make a
+/// run hang instead of fail.
+pub const MAX_EVENT_SCAN: usize = 1000;
 
 impl Default for Options {
     fn default() -> Self {
@@ -177,8 +184,11 @@ impl Options {
         if self.max_steps == 0 {
             return bad("max_steps", "must be at least 1".into());
         }
-        if self.event_scan == 0 {
-            return bad("event_scan", "must be at least 1".into());
+        if self.event_scan == 0 || self.event_scan > MAX_EVENT_SCAN {
+            return bad(
+                "event_scan",
+                format!("must lie in [1, {MAX_EVENT_SCAN}], got {}", self.event_scan),
+            );
         }
         Ok(())
     }

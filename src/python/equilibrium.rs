@@ -8,7 +8,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::error::BindingError;
-use super::solve::{guarded, params_from, state_from};
+use super::solve::{params_from, state_from};
+use super::watch::guarded;
 use crate::model::{
     find_equilibria, jacobian, Equilibrium, NewtonOptions, SearchOptions, N_DOF, N_STATES,
 };

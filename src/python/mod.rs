@@ -7,6 +7,7 @@ mod equilibrium;
 mod error;
 mod solve;
 mod sweep;
+mod watch;
 
 use pyo3::prelude::*;
 
@@ -55,6 +56,7 @@ mod _core {
         m.add("FRICTION_LAWS", crate::simulate::Friction::NAMES.to_vec())?;
         let methods: Vec<&str> = crate::ode::Method::ALL.iter().map(|m| m.name()).collect();
         m.add("METHODS", methods)?;
+        m.add("MAX_EVENT_SCAN", crate::ode::MAX_EVENT_SCAN)?;
         Ok(())
     }
 

@@ -1,8 +1,7 @@
 //! The binding's functions: each borrows its arrays, calls the core, and converts the result.
 //! No logic lives here beyond argument conversion (see `crate::simulate` for the run itself).
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use numpy::{
     IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
@@ -14,31 +13,12 @@ use pyo3::types::PyDict;
 
 use super::dense::DenseSolution;
 use super::error::BindingError;
+use super::watch::{guarded, SIGNAL_POLL};
 use crate::model::mode::{modes_at, MODE_QUANTITY_NAMES};
 use crate::model::switch_friction::observable_in_mode;
 use crate::model::{rhs, transitions, Mode, Observable, Params, N_PARAMS, N_STATES};
 use crate::ode::{FailureKind, Method, Options, Output, Solution, Status};
 use crate::simulate::{simulate, EventSpec, Friction, Quantity};
-
-pyo3::import_exception!(stickslip.errors, InternalError);
-
-/// How often a running integration looks for Ctrl-C (Python's signal handlers).
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-/// Runs `f`, turning a Rust panic into `stickslip.errors.InternalError` so that no panic
-/// (pyo3's `PanicException`, a `BaseException`) ever reaches Python code.
-pub(super) fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
-    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
-        let detail = payload
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
-        InternalError::new_err(format!(
-            "internal error in {what}: {detail} (please report this)"
-        ))
-    })
-}
 
 pub(super) fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
     let v = values

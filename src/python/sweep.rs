@@ -2,10 +2,6 @@
 //! the interpreter lock released and returns one array per measure. Chunking, the grid, the store
 //! on disk and the backends live in Python (`stickslip/sweep.py`); nothing is decided here.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::thread;
-use std::time::Duration;
-
 use numpy::{
     IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
@@ -13,16 +9,14 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::error::BindingError;
-use super::solve::{guarded, params_from, state_from};
+use super::solve::{params_from, state_from};
+use super::watch::watched;
 use crate::model::N_STATES;
 use crate::ode::{Method, Options};
 use crate::simulate::Friction;
 use crate::sweep::{
     run, Attractors, MeasureSpec, PointStatus, Points, Section, SweepResult, SweepSpec,
 };
-
-/// How often the watching thread looks for Ctrl-C (as in `solve`).
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
 /// `(code, name)` of every per-point status.
 #[pyfunction(name = "sweep_statuses")]
@@ -158,50 +152,14 @@ pub fn sweep_chunk_py<'py>(
             n_samples,
         },
     };
-    let (result, signal) = py.detach(|| run_watched(&points, &spec, threads));
+    // rayon's workers never see Python's signal handlers; the watcher sets the cancel flag
+    // that every point polls.
+    let (result, signal) = watched(py, "sweep", |cancel| run(&points, &spec, threads, cancel));
     if let Some(err) = signal {
         return Err(err);
     }
     let result = result?.map_err(BindingError::from)?;
     result_dict(py, result, &spec.measures)
-}
-
-type Outcome = PyResult<Result<SweepResult, crate::sweep::SweepError>>;
-
-/// Runs the sweep on a helper thread while this (the calling, usually main) thread watches for
-/// Ctrl-C: Python's signal handlers run only on the main thread, never on rayon's workers. A
-/// signal sets the engine's cancel flag, which every point polls.
-fn run_watched(
-    points: &Points,
-    spec: &SweepSpec,
-    threads: Option<usize>,
-) -> (Outcome, Option<PyErr>) {
-    let cancel = AtomicBool::new(false);
-    let watcher = thread::current();
-    thread::scope(|s| {
-        let worker = s.spawn(|| {
-            let r = guarded("sweep", || run(points, spec, threads, &cancel));
-            // Wake the watcher at once, so a short chunk does not wait out a poll interval.
-            watcher.unpark();
-            r
-        });
-        let mut signal = None;
-        while !worker.is_finished() {
-            thread::park_timeout(SIGNAL_POLL);
-            if signal.is_none() && !worker.is_finished() {
-                if let Err(e) = Python::attach(|py| py.check_signals()) {
-                    signal = Some(e);
-                    cancel.store(true, Ordering::Relaxed);
-                }
-            }
-        }
-        let r = worker.join().unwrap_or_else(|_| {
-            Err(pyo3::exceptions::PyRuntimeError::new_err(
-                "internal error: the sweep thread panicked",
-            ))
-        });
-        (r, signal)
-    })
 }
 
 fn result_dict<'py>(

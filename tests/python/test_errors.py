@@ -263,6 +263,10 @@ def test_core_rejects_bad_times_on_its_own() -> None:
         ("max_steps", True, ("integer",)),
         ("max_steps", 2**64, ("at most",)),
         ("event_scan", 0, ("at least 1",)),
+        # An unbounded scan count would hang every step instead of failing (found by the
+        # property tests: event_scan = 2**63 ran for over an hour).
+        ("event_scan", 1001, ("at most 1000",)),
+        ("event_scan", 2**63, ("at most 1000",)),
         ("stiffness_interval", -1, ("at least 0",)),
         ("stiffness_interval", 1.0, ("integer",)),
     ],
@@ -292,6 +296,7 @@ def test_core_rejects_bad_options_with_the_field() -> None:
         ("first_step", {"rtol": [1e-6], "atol": [1e-9], "first_step": math.nan}),
         ("max_steps", {"rtol": [1e-6], "atol": [1e-9], "max_steps": 0}),
         ("event_scan", {"rtol": [1e-6], "atol": [1e-9], "event_scan": 0}),
+        ("event_scan", {"rtol": [1e-6], "atol": [1e-9], "event_scan": 10**6}),
     ]
     for field, kwargs in cases:
         with pytest.raises(OptionError) as info:

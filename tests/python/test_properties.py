@@ -25,11 +25,14 @@ from stickslip import InputError, IntegrationError, Params, simulate
 from stickslip.scenes import SceneError, load_scene
 
 # No example database: a run leaves no .hypothesis folder behind, and CI starts fresh each time.
+# Derandomized: CI sees the same examples on every run, so a red run is reproducible and a
+# green one is not luck; the thorough profile explores afresh.
 settings.register_profile(
     "ci",
     max_examples=60,
     deadline=None,
     database=None,
+    derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile("thorough", max_examples=2000, deadline=None, database=None)

@@ -1,110 +1,23 @@
-//! The binding of the dynamics analyses (`crate::analysis`): Lyapunov exponents, the flow
-//! derivative, periodic orbits by shooting, and the Lyapunov map over parameter points. Each
-//! function converts its arguments, runs the core with the interpreter lock released (watching
-//! for Ctrl-C from this thread), and converts the result into a dict.
+//! `lyapunov` and `lyapunov_map`: Benettin's method or the two-trajectory estimate on one
+//! trajectory, and the largest exponent over a table of parameter points (the sweep engine's
+//! `Points`, run in parallel).
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::thread;
-use std::time::Duration;
+use std::sync::atomic::Ordering;
 
 use numpy::{
-    Complex64, IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
-    PyUntypedArrayMethods,
+    IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::error::BindingError;
-use super::solve::{guarded, params_from, state_from};
+use super::super::error::BindingError;
+use super::super::solve::{params_from, state_from};
+use super::super::watch::watched;
+use super::{finish, friction_from, ode_options, stats_dict};
 use crate::analysis::{
-    lyapunov_map, model_divergence, model_flow_derivative, model_lyapunov, model_periodic_orbit,
-    AnalysisError, DivergenceOptions, LyapunovOptions, MapMethod, ShootingOptions,
+    lyapunov_map, model_divergence, model_lyapunov, DivergenceOptions, LyapunovOptions, MapMethod,
 };
-use crate::model::N_STATES;
-use crate::ode::{Options, Stats};
-use crate::simulate::{EventSpec, Friction};
 use crate::sweep::Points;
-
-/// How often the watching thread looks for Ctrl-C (as in `solve` and `sweep_chunk`).
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-fn friction_from(name: &str) -> Result<Friction, BindingError> {
-    Friction::from_name(name).ok_or_else(|| {
-        BindingError::Option(
-            "friction",
-            format!(
-                "friction must be one of {:?}, got '{name}'",
-                Friction::NAMES
-            ),
-        )
-    })
-}
-
-fn ode_options(rtol: Vec<f64>, atol: Vec<f64>, max_step: f64, max_steps: u64) -> Options {
-    Options {
-        rtol,
-        atol,
-        max_step,
-        max_steps,
-        ..Options::default()
-    }
-}
-
-/// Runs `f` (given the cancel flag) on a helper thread while this thread watches for Ctrl-C:
-/// Python's signal handlers run only on the main thread. A signal sets the flag, which the core
-/// polls; the signal's exception is returned beside the result.
-fn watched<T: Send>(
-    py: Python<'_>,
-    what: &str,
-    f: impl FnOnce(&AtomicBool) -> T + Send,
-) -> (PyResult<T>, Option<PyErr>) {
-    py.detach(|| {
-        let cancel = AtomicBool::new(false);
-        let watcher = thread::current();
-        thread::scope(|s| {
-            let worker = s.spawn(|| {
-                let r = guarded(what, || f(&cancel));
-                watcher.unpark();
-                r
-            });
-            let mut signal = None;
-            while !worker.is_finished() {
-                thread::park_timeout(SIGNAL_POLL);
-                if signal.is_none() && !worker.is_finished() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        signal = Some(e);
-                        cancel.store(true, Ordering::Relaxed);
-                    }
-                }
-            }
-            let r = worker.join().unwrap_or_else(|_| {
-                Err(pyo3::exceptions::PyRuntimeError::new_err(
-                    "internal error: the analysis thread panicked",
-                ))
-            });
-            (r, signal)
-        })
-    })
-}
-
-/// The result of a watched core call: the signal first, then the core's error.
-fn finish<T>(r: (PyResult<Result<T, AnalysisError>>, Option<PyErr>)) -> PyResult<T> {
-    let (result, signal) = r;
-    if let Some(err) = signal {
-        return Err(err);
-    }
-    Ok(result?.map_err(BindingError::from)?)
-}
-
-fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("n_rhs", s.n_rhs)?;
-    d.set_item("n_steps", s.n_steps)?;
-    d.set_item("n_accepted", s.n_accepted)?;
-    d.set_item("n_rejected", s.n_rejected)?;
-    d.set_item("n_switches", s.n_switches)?;
-    Ok(d)
-}
 
 /// The `k` largest Lyapunov exponents (Benettin) or the largest (two trajectories); a dict.
 #[pyfunction(name = "lyapunov")]
@@ -202,106 +115,6 @@ pub fn lyapunov_py<'py>(
             .into())
         }
     }
-    Ok(d)
-}
-
-/// The flow `phi_T(y0)` and its derivative `d phi_T / d y0` over `t_span`; a dict.
-#[pyfunction(name = "flow_derivative")]
-#[pyo3(signature = (
-    params, t_span, y0, *, rtol, atol, friction="tanh", max_step=f64::INFINITY,
-    max_steps=100_000_000
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn flow_derivative_py<'py>(
-    py: Python<'py>,
-    params: PyReadonlyArray1<'py, f64>,
-    t_span: (f64, f64),
-    y0: PyReadonlyArray1<'py, f64>,
-    rtol: Vec<f64>,
-    atol: Vec<f64>,
-    friction: &str,
-    max_step: f64,
-    max_steps: u64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = params_from(&params)?;
-    let friction = friction_from(friction)?;
-    let y0 = state_from(&y0, "y0")?;
-    let ode = ode_options(rtol, atol, max_step, max_steps);
-    let r = finish(watched(py, "flow_derivative", |cancel| {
-        let mut stop = || cancel.load(Ordering::Relaxed);
-        model_flow_derivative(&p, friction, t_span, &y0, &ode, &mut stop)
-    }))?;
-    let d = PyDict::new(py);
-    d.set_item("y", r.y.into_pyarray(py))?;
-    d.set_item("m", r.m.into_pyarray(py).reshape([N_STATES, N_STATES])?)?;
-    d.set_item("trace_integral", r.trace_integral)?;
-    d.set_item("stats", stats_dict(py, &r.stats)?)?;
-    Ok(d)
-}
-
-/// A periodic orbit through the section `(quantity, level, direction)` by shooting; a dict.
-#[pyfunction(name = "periodic_orbit")]
-#[pyo3(signature = (
-    params, y0, section, *, rtol, atol, friction="tanh", n_returns=1, max_return_time=100.0,
-    tol=1e-8, max_iter=20, max_step=f64::INFINITY, max_steps=100_000_000
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn periodic_orbit_py<'py>(
-    py: Python<'py>,
-    params: PyReadonlyArray1<'py, f64>,
-    y0: PyReadonlyArray1<'py, f64>,
-    section: (String, f64, i32),
-    rtol: Vec<f64>,
-    atol: Vec<f64>,
-    friction: &str,
-    n_returns: usize,
-    max_return_time: f64,
-    tol: f64,
-    max_iter: usize,
-    max_step: f64,
-    max_steps: u64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = params_from(&params)?;
-    let friction = friction_from(friction)?;
-    let y0 = state_from(&y0, "y0")?;
-    let (name, level, direction) = section;
-    let spec = EventSpec {
-        name,
-        level,
-        direction,
-        terminal: false,
-    };
-    let opts = ShootingOptions {
-        n_returns,
-        max_return_time,
-        tol,
-        max_iter,
-        ode: ode_options(rtol, atol, max_step, max_steps),
-    };
-    let r = finish(watched(py, "periodic_orbit", |cancel| {
-        let mut stop = || cancel.load(Ordering::Relaxed);
-        model_periodic_orbit(&p, friction, &y0, &spec, &opts, &mut stop)
-    }))?;
-    let d = PyDict::new(py);
-    let mu: Vec<Complex64> = r
-        .multipliers
-        .iter()
-        .map(|z| Complex64::new(z.re, z.im))
-        .collect();
-    d.set_item("y0", r.y0.into_pyarray(py))?;
-    d.set_item("t0", r.t0)?;
-    d.set_item("period", r.period)?;
-    d.set_item(
-        "monodromy",
-        r.monodromy.into_pyarray(py).reshape([N_STATES, N_STATES])?,
-    )?;
-    d.set_item("multipliers", mu.into_pyarray(py))?;
-    d.set_item("trivial", r.trivial)?;
-    d.set_item("stable", r.stable)?;
-    d.set_item("trace_integral", r.trace_integral)?;
-    d.set_item("residual", r.residual)?;
-    d.set_item("iterations", r.iterations)?;
-    d.set_item("stats", stats_dict(py, &r.stats)?)?;
     Ok(d)
 }
 
