@@ -123,12 +123,15 @@ fn bench_step(c: &mut Criterion) {
         })
     });
     g.bench_function("error_norm", |b| {
+        // The norm writes its error vector into the work buffers: a copy of them, so that the
+        // stages the dense-output bench below reads stay those of the step.
+        let mut scratch = work.clone();
         b.iter(|| {
             error_norm(
                 &DOPRI5,
                 black_box(H_STEP),
                 black_box(&Y_SLIP),
-                black_box(&work),
+                black_box(&mut scratch),
                 &tol,
             )
         })

@@ -3,6 +3,12 @@ Dask overhead per point, and the peak memory of a 100,000-point sweep.
 
 Run ``python benches/sweep_bench.py`` (about two minutes on two cores); ``--markdown`` prints
 the table for ``benches/README.md``. Every figure of one run is measured in that run.
+
+The machine may be shared: every timing also records how many cores *other* processes used
+meanwhile (busy time of the whole machine from ``/proc/stat`` minus this process's CPU time,
+over the wall time), so that a thread speedup can be read against the cores that were free.
+``--wait-idle SECONDS`` waits (at most that long) until the other processes use less than 0.15
+of a core before starting; ``--scaling`` runs only the thread-scaling measurements.
 """
 
 from __future__ import annotations
@@ -24,20 +30,45 @@ FIG11 = Params(m=0.1, kappa=0.35)
 
 
 CPU: dict[str, float] = {}
+#: Cores used by other processes during the best call of each key.
+OTHERS: dict[str, float] = {}
+
+
+def machine_busy() -> float:
+    """Busy CPU seconds of the whole machine since boot, all cores (``/proc/stat``)."""
+    with open("/proc/stat") as f:
+        ticks = [int(v) for v in f.readline().split()[1:9]]
+    idle = ticks[3] + ticks[4]  # idle and iowait
+    return (sum(ticks) - idle) / os.sysconf("SC_CLK_TCK")
+
+
+def wait_idle(limit: float, cores: float = 0.15, window: float = 5.0) -> float:
+    """Waits until the machine's busy time over ``window`` seconds is below ``cores`` (or
+    ``limit`` seconds have passed); returns the last measured load [cores]."""
+    deadline = time.monotonic() + limit
+    while True:
+        b0 = machine_busy()
+        time.sleep(window)
+        load = (machine_busy() - b0) / window
+        if load < cores or time.monotonic() > deadline:
+            return load
 
 
 def timed(fn, repeat: int = 3, key: str | None = None) -> float:
     """Best wall time of ``repeat`` calls [s]; the CPU time of all threads of that call goes to
-    ``CPU[key]`` (on a loaded machine CPU time shows the work, wall time the waiting)."""
-    best, cpu = float("inf"), float("inf")
+    ``CPU[key]`` (on a loaded machine CPU time shows the work, wall time the waiting), the
+    cores other processes used meanwhile to ``OTHERS[key]``."""
+    best, cpu, others = float("inf"), float("inf"), float("nan")
     for _ in range(repeat):
-        start, c0 = time.perf_counter(), time.process_time()
+        start, c0, b0 = time.perf_counter(), time.process_time(), machine_busy()
         fn()
         wall, used = time.perf_counter() - start, time.process_time() - c0
+        busy = machine_busy() - b0
         if wall < best:
-            best, cpu = wall, used
+            best, cpu, others = wall, used, max(busy - used, 0.0) / wall
     if key is not None:
         CPU[key] = cpu
+        OTHERS[key] = others
     return best
 
 
@@ -65,7 +96,9 @@ def vdr_sweep(n: int, t_end: float, workers: int) -> float:
 def basin_grid(workers: int) -> float:
     grid = {"kappa": np.linspace(0.34, 0.37, 24), "phi1": np.linspace(-0.6, 0.6, 24)}
     seconds = timed(
-        lambda: sweep(FIG5, grid, (0.0, 20.0), workers=workers, progress=False), repeat=1
+        lambda: sweep(FIG5, grid, (0.0, 20.0), workers=workers, progress=False),
+        repeat=1,
+        key=f"basins{workers}",
     )
     return 24 * 24 / seconds
 
@@ -113,19 +146,11 @@ def peak_memory_mb(n: int) -> float:
     return int(out.stdout.split()[-1]) / 1024
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--markdown", action="store_true")
-    parser.add_argument("--peak-child", type=int, help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.peak_child:
-        _peak_child(args.peak_child)
-        return
-    results: dict[str, object] = {}
-    results["ensemble"] = [ensemble(10.0), ensemble(100.0)]
+def scaling() -> dict[str, dict[str, float]]:
+    """Points per second on 1 and 2 threads: the Fig. 11 v_dr sweep and the basin grid."""
     n, t_end = 1000, 1.0
     one, two = vdr_sweep(n, t_end, 1), vdr_sweep(n, t_end, 2)
-    results["vdr"] = {
+    vdr = {
         "points": n,
         "t_end": t_end,
         "pps_1": one,
@@ -133,20 +158,71 @@ def main() -> None:
         "speedup": two / one,
         "cpu_1": CPU["vdr1"],
         "cpu_2": CPU["vdr2"],
+        "others_1": OTHERS["vdr1"],
+        "others_2": OTHERS["vdr2"],
         "load": os.getloadavg()[0],
     }
     b1, b2 = basin_grid(1), basin_grid(2)
-    results["basins"] = {"pps_1": b1, "pps_2": b2, "speedup": b2 / b1}
+    basins = {
+        "pps_1": b1,
+        "pps_2": b2,
+        "speedup": b2 / b1,
+        "others_1": OTHERS["basins1"],
+        "others_2": OTHERS["basins2"],
+    }
+    return {"vdr": vdr, "basins": basins}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--scaling", action="store_true", help="thread scaling only")
+    parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS")
+    parser.add_argument("--peak-child", type=int, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.peak_child:
+        _peak_child(args.peak_child)
+        return
+    results: dict[str, object] = {"started": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
+    if args.wait_idle > 0:
+        results["idle_before"] = wait_idle(args.wait_idle)
+    results["load_before"] = os.getloadavg()
+    if args.scaling:
+        results.update(scaling())
+        results["load_after"] = os.getloadavg()
+        print(json.dumps(results, indent=1))
+        if args.markdown:
+            print(markdown_scaling(results))
+        return
+    results["ensemble"] = [ensemble(10.0), ensemble(100.0)]
+    results.update(scaling())
     results["dask"] = dask_overhead(256, 1.0)
     results["memory"] = {str(k): peak_memory_mb(k) for k in (1_000, 10_000, 100_000)}
+    results["load_after"] = os.getloadavg()
     print(json.dumps(results, indent=1))
     if args.markdown:
         print(markdown(results))
 
 
+def markdown_scaling(r: dict) -> str:
+    """The two thread-scaling rows, with the cores other processes used."""
+    v, b = r["vdr"], r["basins"]
+    return "\n".join(
+        [
+            f"| Fig. 11 v_dr sweep, {v['points']} points in [0.005, 0.5], t = 0..{v['t_end']:g} "
+            f"s | {v['pps_1']:.0f} points/s on 1 thread, {v['pps_2']:.0f} on 2: "
+            f"**{v['speedup']:.2f}x** (CPU {v['cpu_1']:.2f} s vs {v['cpu_2']:.2f} s; other "
+            f"processes {v['others_1']:.2f} / {v['others_2']:.2f} cores) |",
+            f"| basin grid 24 x 24 (kappa x phi1), Fig. 5 case, t = 0..20 s | {b['pps_1']:.0f} "
+            f"points/s on 1 thread, {b['pps_2']:.0f} on 2: **{b['speedup']:.2f}x** (other "
+            f"processes {b['others_1']:.2f} / {b['others_2']:.2f} cores) |",
+        ]
+    )
+
+
 def markdown(r: dict) -> str:
     e10, e100 = r["ensemble"]
-    v, b, d, m = r["vdr"], r["basins"], r["dask"], r["memory"]
+    d, m = r["dask"], r["memory"]
     rows = [
         "| measure | figure |",
         "|---|---|",
@@ -155,12 +231,7 @@ def markdown(r: dict) -> str:
         f"{e10['cpu_ms_per_trajectory']:.2f} ms CPU |",
         f"| same, t = 0..100 s (the figure's span) | {e100['ms_per_trajectory']:.2f} ms wall; "
         f"{e100['cpu_ms_per_trajectory']:.2f} ms CPU per trajectory |",
-        f"| Fig. 11 v_dr sweep, {v['points']} points in [0.005, 0.5], t = 0..{v['t_end']:g} s | "
-        f"{v['pps_1']:.0f} points/s on 1 thread, {v['pps_2']:.0f} on 2: "
-        f"{v['speedup']:.2f}x (CPU {v['cpu_1']:.1f} s vs {v['cpu_2']:.1f} s; load "
-        f"{v['load']:.1f}) |",
-        f"| basin grid 24 x 24 (kappa x phi1), Fig. 5 case, t = 0..20 s | {b['pps_1']:.0f} "
-        f"points/s on 1 thread, {b['pps_2']:.0f} on 2: {b['speedup']:.2f}x |",
+        markdown_scaling(r),
         f"| Dask LocalCluster (2 processes x 1 thread), {d['points']} points, chunks of 16 | "
         f"{d['dask_s']:.2f} s vs {d['local_s']:.2f} s local: "
         f"{d['overhead_ms_per_point']:+.2f} ms per point |",

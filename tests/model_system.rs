@@ -224,3 +224,61 @@ fn eval_series_rejects_mismatched_lengths() {
     let mut out = [0.0; 3];
     Observable::N1.eval_series(&Params::default(), &[0.0; 32], &mut out);
 }
+
+#[test]
+fn check_state_decides_the_bob_distance_as_the_exact_geometry_does() {
+    // Bobs placed at distances around the threshold r1 = 1e-6 L1 (and around the triangle
+    // bound's own cut-off at twice that), from every direction and at many pendulum angles:
+    // check_state must flag exactly the states whose distance, computed directly from the bob
+    // position (x1 + rho sin phi1, -rho cos phi1), is at most the threshold.
+    let sys = StickSlip::default();
+    let p = sys.params;
+    let mut checked = [0usize; 2];
+    for i in 0..400 {
+        let phi = -1.2 + 2.4 * (i as f64) / 400.0;
+        let a = 0.37 * i as f64;
+        for &offset in &[0.3e-6, 0.9e-6, 1.1e-6, 1.9e-6, 2.1e-6, 5e-6] {
+            // Target bob position near the body at (0, -L1); then the pendulum length and the
+            // block position that put the bob there at angle phi.
+            let (bx, by) = (offset * p.L1 * a.cos(), -p.L1 + offset * p.L1 * a.sin());
+            let rho = -by / phi.cos();
+            let x = bx - rho * phi.sin();
+            let mut y = [0.0; N_STATES];
+            y[0] = x;
+            y[2] = phi;
+            y[3] = rho - p.l10;
+            let r = (x + rho * phi.sin()).hypot(p.L1 - rho * phi.cos());
+            let singular = r <= 1e-6 * p.L1;
+            let flagged = sys
+                .check_state(0.0, &y)
+                .is_err_and(|m| m.starts_with("bob 1"));
+            assert_eq!(flagged, singular, "phi {phi} offset {offset}: r = {r:e}");
+            checked[usize::from(singular)] += 1;
+        }
+    }
+    assert!(checked[0] > 1500 && checked[1] > 600, "{checked:?}");
+}
+
+#[test]
+fn sin_and_cos_together_are_the_separate_values() {
+    // The model's f64 sin_cos (one libm call) must give exactly sin and cos, so that every path
+    // through the model computes the same bits (the switching functions use cos alone).
+    use stickslip::model::Real;
+    for i in -2000..2000 {
+        let x = i as f64 * 0.01237 + 1e-3 * (i as f64).sin();
+        let (s, c) = Real::sin_cos(x);
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (x.sin().to_bits(), x.cos().to_bits()),
+            "{x}"
+        );
+    }
+    for x in [0.0, -0.0, 1e-300, 3.0e8, -1e22, f64::MAX] {
+        let (s, c) = Real::sin_cos(x);
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (x.sin().to_bits(), x.cos().to_bits()),
+            "{x}"
+        );
+    }
+}

@@ -65,6 +65,7 @@ fn spec() -> SweepSpec {
             }),
             extrema: Some("phi2".into()),
             stick_threshold: Some(1e-3),
+            lyapunov: None,
             transient: 1.0,
             n_samples: 20,
         },

@@ -294,3 +294,96 @@ fn numerical_failures_are_per_point() {
     );
     assert!(r.final_state[N_STATES..].iter().all(|v| v.is_nan()));
 }
+
+/// A point started on a stable fixed point stays there, and its Lyapunov exponents are the real
+/// parts of the Jacobian's eigenvalues there (an oracle independent of Benettin's method: the
+/// Schur form of the fixed-point search). The sweep's numbers are bitwise those of the analysis
+/// called directly, whatever the number of threads, and a failing point is a status.
+#[test]
+fn lyapunov_exponents_on_a_fixed_point_are_its_eigenvalues_real_parts() {
+    use stickslip::analysis::{model_lyapunov, LyapunovOptions};
+    use stickslip::sweep::{LyapunovEstimator, LyapunovMeasure};
+
+    let mut p = Params::default();
+    p.set("kappa1", 0.35).unwrap();
+    p.set("kappa2", 0.35).unwrap();
+    let fp = find_equilibria(&p, &SearchOptions::default())
+        .unwrap()
+        .into_iter()
+        .find(|e| e.stability.stable)
+        .expect("a stable fixed point");
+    let m1 = PARAM_NAMES.iter().position(|&n| n == "m1").unwrap();
+    // Point 1 has a negative bob mass, which the parameter check refuses.
+    let pts = Points::new(p, fp.y, vec![m1], vec![p.m1, -1.0], vec![], vec![], 2).unwrap();
+    let options = Options {
+        rtol: vec![1e-9],
+        atol: vec![1e-12],
+        max_steps: 10_000_000,
+        ..Options::default()
+    };
+    let spec = |k: usize, span: (f64, f64)| SweepSpec {
+        friction: Friction::Tanh,
+        t_span: span,
+        options: options.clone(),
+        measures: MeasureSpec {
+            lyapunov: Some(LyapunovMeasure {
+                n_exponents: k,
+                renorm_interval: 1.0,
+                estimator: LyapunovEstimator::Variational { max_spread: 12.0 },
+            }),
+            transient: span.0,
+            ..MeasureSpec::default()
+        },
+    };
+    let bits = |r: &[f64]| r.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+
+    // Plumbing, on a short span: the same bits on 1 and 2 threads and from the analysis itself.
+    let (k, short) = (4, (0.0, 20.0));
+    let one = run(&pts, &spec(k, short), Some(1), &AtomicBool::new(false)).unwrap();
+    let two = run(&pts, &spec(k, short), Some(2), &AtomicBool::new(false)).unwrap();
+    assert_eq!(one.status[0], 0, "{}", one.message[0]);
+    assert_eq!(one.lyapunov.len(), 2 * k);
+    assert_eq!(bits(&one.lyapunov), bits(&two.lyapunov));
+    let direct = model_lyapunov(
+        &p,
+        Friction::Tanh,
+        short,
+        &fp.y,
+        &LyapunovOptions {
+            n_exponents: k,
+            history_points: 0,
+            ode: options.clone(),
+            ..LyapunovOptions::default()
+        },
+        &mut || false,
+    )
+    .unwrap();
+    let mut sorted = direct.exponents.clone();
+    sorted.sort_by(|a, b| b.total_cmp(a));
+    assert_eq!(bits(&one.lyapunov[..k]), bits(&sorted));
+    assert_eq!(one.n_rhs[0], direct.stats.n_rhs);
+    assert_eq!(one.status[1], PointStatus::Invalid.code());
+    assert!(one.message[1].contains("m1"), "{}", one.message[1]);
+    assert!(one.lyapunov[k..].iter().all(|x| x.is_nan()));
+
+    // The oracle, over 400 s. The leading eigenvalues are a complex pair, -0.0697 +- 5.3i: the
+    // two vectors rotate inside its plane, so each exponent alone converges only like
+    // ln(cond) / T (the eigenbasis is not orthogonal), their mean like 1 / T.
+    let long = run(
+        &pts,
+        &spec(2, (0.0, 400.0)),
+        Some(2),
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    let ev = &fp.stability.eigenvalues;
+    assert!(ev[0].im > 1.0 && (ev[0].re - ev[1].re).abs() < 1e-12);
+    let (l1, l2) = (long.lyapunov[0], long.lyapunov[1]);
+    assert!(l1 >= l2);
+    assert!(
+        (0.5 * (l1 + l2) - ev[0].re).abs() < 5e-3,
+        "{l1}, {l2} vs Re(lambda) {}",
+        ev[0].re
+    );
+    assert!((l1 - ev[0].re).abs() < 2e-2 && (l2 - ev[0].re).abs() < 2e-2);
+}

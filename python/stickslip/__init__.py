@@ -29,6 +29,7 @@ from .lyapunov import lyapunov
 from .lyapunov_map import lyapunov_map
 from .nondimensional import nondimensionalize, simulate_dimensionless
 from .params import PARAM_NAMES, SHORTHANDS, Params, param_info
+from .parts import PART_NAMES, Parts, state_names
 from .poincare import periodic_orbit, poincare
 from .simulate import rhs, simulate, zero_state
 from .solution import STATE_NAMES, Solution, Stats
@@ -41,6 +42,7 @@ OBSERVABLE_NAMES: tuple[str, ...] = tuple(QUANTITY_NAMES[len(STATE_NAMES) :])
 __all__ = [
     "OBSERVABLE_NAMES",
     "PARAM_NAMES",
+    "PART_NAMES",
     "QUANTITY_NAMES",
     "SHORTHANDS",
     "STATE_NAMES",
@@ -56,6 +58,7 @@ __all__ = [
     "OptionError",
     "ParameterError",
     "Params",
+    "Parts",
     "SingularConfigurationError",
     "Solution",
     "Stats",
@@ -88,6 +91,7 @@ __all__ = [
     "simulate",
     "simulate_dimensionless",
     "spectrum",
+    "state_names",
     "sweep",
     "synchronization",
     "zero_state",

@@ -14,6 +14,7 @@ __all__ = [
     "OBSERVABLE_UNITS",
     "PARAM_DOCS",
     "PARAM_NAMES",
+    "PART_NAMES",
     "STATE_NAMES",
     "DenseSolution",
     "__version__",
@@ -25,10 +26,15 @@ __all__ = [
     "lyapunov_map",
     "periodic_orbit",
     "quantity",
+    "reduced_quantity",
+    "reduced_rhs",
+    "reduced_state_names",
     "rhs",
     "solve",
+    "solve_reduced",
     "sweep_chunk",
     "sweep_statuses",
+    "time_rhs",
     "validate_params",
 ]
 
@@ -36,6 +42,7 @@ __version__: str
 PARAM_NAMES: list[str]
 PARAM_DOCS: list[tuple[str, str, str, str, float, str]]
 STATE_NAMES: list[str]
+PART_NAMES: list[str]
 OBSERVABLE_NAMES: list[str]
 OBSERVABLE_UNITS: list[str]
 MODE_QUANTITY_NAMES: list[str]
@@ -91,6 +98,43 @@ def solve(
     friction: str = "tanh",
     method: str = "dopri5",
 ) -> dict[str, Any]: ...
+def reduced_state_names(parts: list[str]) -> list[str]: ...
+def reduced_rhs(
+    params: npt.NDArray[np.float64], parts: list[str], y: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]: ...
+def reduced_quantity(
+    params: npt.NDArray[np.float64],
+    parts: list[str],
+    name: str,
+    ys: npt.NDArray[np.float64],
+    modes: npt.NDArray[np.uint64] | None = None,
+) -> npt.NDArray[np.float64]: ...
+def solve_reduced(
+    params: npt.NDArray[np.float64],
+    parts: list[str],
+    t_span: tuple[float, float],
+    y0: npt.NDArray[np.float64],
+    *,
+    rtol: list[float],
+    atol: list[float],
+    t_eval: npt.NDArray[np.float64] | None = None,
+    dense_output: bool = False,
+    max_step: float = ...,
+    first_step: float | None = None,
+    max_steps: int = 100000,
+    events: list[tuple[str, float, int, bool]] = ...,
+    stiffness_interval: int = 1000,
+    stop_on_stiffness: bool = False,
+    event_scan: int = 4,
+    friction: str = "tanh",
+    method: str = "dopri5",
+) -> dict[str, Any]: ...
+def time_rhs(
+    params: npt.NDArray[np.float64],
+    parts: list[str] | None,
+    y: npt.NDArray[np.float64],
+    n: int,
+) -> float: ...
 def jacobian(
     params: npt.NDArray[np.float64], y: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]: ...
@@ -135,6 +179,7 @@ def sweep_chunk(
     poincare: tuple[str, float, int, str, int] | None = None,
     extrema: str | None = None,
     stick_threshold: float | None = None,
+    lyapunov: tuple[str, int, float, float, float] | None = None,
     transient: float,
     n_samples: int = 1000,
     method: str = "dopri5",
@@ -159,6 +204,7 @@ def lyapunov(
     d0: float = 1e-08,
     max_step: float = ...,
     max_steps: int = 100000000,
+    integrator: str = "dopri5",
 ) -> dict[str, Any]: ...
 def flow_derivative(
     params: npt.NDArray[np.float64],
@@ -205,4 +251,5 @@ def lyapunov_map(
     max_step: float = ...,
     max_steps: int = 100000000,
     threads: int | None = None,
+    integrator: str = "dopri5",
 ) -> dict[str, Any]: ...

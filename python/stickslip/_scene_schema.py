@@ -10,6 +10,7 @@ from typing import Any
 from . import _core
 from .errors import InputError
 from .params import PARAM_NAMES, SHORTHANDS
+from .parts import PART_NAMES
 from .solution import STATE_NAMES
 
 __all__ = ["FIGURE_KINDS", "METHODS", "TABLES", "SceneError", "check_file"]
@@ -29,10 +30,13 @@ FIGURE_KINDS: tuple[str, ...] = (
 #: Integration methods (``[run].method``): those of :func:`~stickslip.simulate`.
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
 
-TABLES = ("params", "initial", "run", "outputs")
+TABLES = ("params", "initial", "run", "outputs", "model")
 _TOP_KEYS = ("name", "description", "extends", *TABLES)
 _RUN_KEYS = ("t_end", "t_span", "method", "rtol", "atol", "max_step", "max_steps", "samples")
 _OUTPUT_KEYS = ("figures", "data", "fixed_points")
+_MODEL_KEYS = ("parts", "friction")
+#: Friction laws (``[model].friction``): those of :func:`~stickslip.simulate`.
+FRICTION_LAWS: tuple[str, ...] = tuple(_core.FRICTION_LAWS)
 _PARAM_KEYS = (*PARAM_NAMES, *SHORTHANDS)
 
 
@@ -126,6 +130,34 @@ def check_file(label: str, data: dict[str, Any]) -> None:
             _check_figures(label, value)
         elif not isinstance(value, bool):
             raise SceneError(label, f"expected a boolean, got {_describe(value)}", path)
+    for key, value in data.get("model", {}).items():
+        _check_model_value(label, key, value)
+
+
+def _check_model_value(label: str, key: str, value: object) -> None:
+    path = f"[model].{key}"
+    if key not in _MODEL_KEYS:
+        raise _unknown(label, path, key, f"key '{key}'", _MODEL_KEYS, True)
+    if key == "friction":
+        if not isinstance(value, str):
+            raise SceneError(label, f"expected a string, got {_describe(value)}", path)
+        if value not in FRICTION_LAWS:
+            raise SceneError(
+                label,
+                f"unknown friction law '{value}' (available: {', '.join(FRICTION_LAWS)})",
+                path,
+            )
+        return
+    # parts: the names of the present parts (block 1 on the belt is always there).
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise SceneError(label, f"expected an array of part names, got {value!r}", path)
+    for name in value:
+        if name not in PART_NAMES:
+            raise _unknown(
+                label, path, name, f"part '{name}' (block 1 is always present)", PART_NAMES, True
+            )
+    if len(set(value)) != len(value):
+        raise SceneError(label, f"lists a part twice: {value!r}", path)
 
 
 def _check_run_value(label: str, key: str, value: object) -> None:

@@ -18,7 +18,7 @@ from ._sweep_grid import Grid, Overrides
 from .params import Params
 from .solution import STATE_NAMES
 
-__all__ = ["MEASURES", "ChunkTask", "SweepPlan"]
+__all__ = ["LYAPUNOV_METHODS", "MEASURES", "ChunkTask", "SweepPlan"]
 
 #: The measures a sweep can record (``measures=``).
 MEASURES: tuple[str, ...] = (
@@ -27,8 +27,11 @@ MEASURES: tuple[str, ...] = (
     "poincare",
     "extrema",
     "stick_fraction",
+    "lyapunov",
     "trajectory",
 )
+#: The Lyapunov estimators of the ``lyapunov`` measure (``lyapunov_method=``).
+LYAPUNOV_METHODS: tuple[str, ...] = ("variational", "divergence")
 
 Array = npt.NDArray[np.float64]
 
@@ -65,6 +68,11 @@ class SweepPlan:
     attractor_ids: tuple[int, ...]
     attractor_labels: tuple[str, ...]
     attractor_tol: float
+    n_exponents: int = 1
+    lyapunov_method: str = "variational"
+    renorm_interval: float = 1.0
+    max_spread: float = 12.0
+    d0: float = 1e-8
     overrides: Overrides = field(init=False)
 
     def __post_init__(self) -> None:
@@ -92,6 +100,17 @@ class SweepPlan:
             "attractor_ids": list(self.attractor_ids),
             "attractor_labels": list(self.attractor_labels),
             "attractor_tol": self.attractor_tol,
+            # Only with the measure, so that adding it left the hashes of other sweeps alone.
+            **({"lyapunov": self._lyapunov_json()} if "lyapunov" in self.measures else {}),
+        }
+
+    def _lyapunov_json(self) -> dict[str, Any]:
+        return {
+            "n_exponents": self.n_exponents,
+            "method": self.lyapunov_method,
+            "renorm_interval": self.renorm_interval,
+            "max_spread": self.max_spread,
+            "d0": self.d0,
         }
 
     @classmethod
@@ -99,6 +118,7 @@ class SweepPlan:
         """The inverse of :meth:`to_json` (for reading a store back)."""
         states = d["attractor_states"]
         section = d["section"]
+        lyap = d.get("lyapunov", {})
         return cls(
             params=Params(**d["params"]),
             y0=np.asarray(d["y0"], dtype=float),
@@ -118,6 +138,11 @@ class SweepPlan:
             attractor_ids=tuple(int(i) for i in d["attractor_ids"]),
             attractor_labels=tuple(str(s) for s in d["attractor_labels"]),
             attractor_tol=float(d["attractor_tol"]),
+            n_exponents=int(lyap.get("n_exponents", 1)),
+            lyapunov_method=str(lyap.get("method", "variational")),
+            renorm_interval=float(lyap.get("renorm_interval", 1.0)),
+            max_spread=float(lyap.get("max_spread", 12.0)),
+            d0=float(lyap.get("d0", 1e-8)),
         )
 
     def spec_hash(self) -> str:
@@ -135,6 +160,7 @@ class SweepPlan:
             "poincare": ["poincare", "poincare_count"],
             "extrema": ["extrema_min", "extrema_max", "amplitude"],
             "stick_fraction": ["stick_fraction"],
+            "lyapunov": ["lyapunov"],
             "trajectory": ["trajectory"],
         }
         for m in MEASURES:
@@ -149,6 +175,7 @@ class SweepPlan:
             "trajectory": (("sample", self.n_samples), ("state", len(STATE_NAMES))),
             "poincare": (("crossing", self.max_crossings),),
             "stick_fraction": (("oscillator", 2),),
+            "lyapunov": (("exponent", self.n_exponents),),
         }
 
     def sample_times(self) -> Array:
@@ -180,6 +207,15 @@ class SweepPlan:
             else None,
             "extrema": self.variable if "extrema" in m else None,
             "stick_threshold": self.stick_threshold if "stick_fraction" in m else None,
+            "lyapunov": (
+                self.lyapunov_method,
+                self.n_exponents,
+                self.renorm_interval,
+                self.max_spread,
+                self.d0,
+            )
+            if "lyapunov" in m
+            else None,
             "transient": self.transient,
             "n_samples": self.n_samples,
         }

@@ -7,10 +7,19 @@ Layout of a store folder::
     manifest.json         format, version, spec hash, number of points, chunk size, the spec
     chunk-000000.npz      the measures of points 0..chunk_size-1, and _spec_hash, _chunk, _n
     chunk-000001.npz      ...
+    .lock                 the advisory lock of the sweep writing into the store
 
 A chunk file is either absent or complete: it appears only by ``os.replace`` of a fully written
 and synced temporary file. A store of another sweep, or a chunk that cannot be read or does not
 belong to it, is refused with :class:`~stickslip.errors.SweepStoreError`, never mixed in.
+
+One sweep at a time writes into a store: it holds an exclusive ``flock`` on ``.lock`` from
+opening the store to the end of the run, and a second process (or a second sweep in the same
+process) opening the store meanwhile is refused with an error naming the lock file. Without it
+two writers would compute the same chunks twice and the first one's clean-up of temporary files
+could delete the other's chunk as it is being written. The operating system drops the lock when
+its holder exits, killed or not, so a crashed sweep never leaves a stale lock behind; the empty
+file itself stays (removing it would race with a process that has just opened it).
 """
 
 from __future__ import annotations
@@ -18,6 +27,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import sys
 import tempfile
 import zipfile
 from collections.abc import Mapping
@@ -29,7 +39,7 @@ import numpy.typing as npt
 
 from .errors import SweepStoreError
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "MANIFEST", "Store"]
+__all__ = ["FORMAT", "FORMAT_VERSION", "LOCK", "MANIFEST", "Store"]
 
 FORMAT = "stickslip-sweep"
 FORMAT_VERSION = 1
@@ -37,6 +47,55 @@ MANIFEST = "manifest.json"
 _CHUNK = re.compile(r"^chunk-(\d{6,})\.npz$")
 # Temporary files start with a dot, so that a chunk name only ever denotes a complete chunk.
 _TMP_PREFIX = ".tmp-"
+#: The lock file of a store (see the module docstring).
+LOCK = ".lock"
+
+
+class _Lock:
+    """An exclusive advisory lock on a file, taken without waiting: ``flock`` on POSIX,
+    ``msvcrt.locking`` on Windows; released by :meth:`release` or when the process ends."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            _try_lock(self._fd)
+        except OSError:
+            os.close(self._fd)
+            self._fd = None
+            holder = _read_holder(path)
+            raise SweepStoreError(
+                f"'{path.parent}' is in use by another sweep{holder}: its lock file '{path}' is "
+                "held; wait for that sweep to finish, stop it, or use another output folder"
+            ) from None
+        # Who holds it, for the message of the next one that tries (informative only).
+        os.ftruncate(self._fd, 0)
+        os.write(self._fd, f"{os.getpid()}\n".encode())
+
+    def release(self) -> None:
+        """Releases the lock (idempotent)."""
+        if self._fd is not None:
+            fd, self._fd = self._fd, None
+            os.close(fd)  # closing the descriptor drops a flock and an msvcrt lock alike
+
+
+def _try_lock(fd: int) -> None:
+    if sys.platform == "win32":  # pragma: no cover
+        import msvcrt
+
+        msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
+    else:
+        import fcntl
+
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+
+
+def _read_holder(path: Path) -> str:
+    try:
+        pid = path.read_text().strip()
+    except (OSError, UnicodeDecodeError):
+        return ""
+    return f" (process {pid})" if pid.isdigit() else ""
 
 
 def _atomic_write(path: Path, write: Any) -> None:
@@ -61,6 +120,19 @@ class Store:
         self.spec_hash = spec_hash
         self.n_points = n_points
         self.chunk_size = chunk_size
+        self._lock: _Lock | None = None
+
+    def close(self) -> None:
+        """Releases the store's lock (the store is then only for reading)."""
+        if self._lock is not None:
+            self._lock.release()
+            self._lock = None
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     @property
     def n_chunks(self) -> int:
@@ -112,48 +184,81 @@ class Store:
 
         ``chunk_size=None`` takes the store's chunk size (or ``default_chunk_size`` for a new
         store). Refuses a folder holding another sweep, another chunk size, or files that are
-        not a sweep's.
+        not a sweep's, and a store another sweep is writing into (see the module docstring).
+        The returned store holds the lock until :meth:`close`.
         """
         root = Path(path)
-        if (root / MANIFEST).exists():
-            data = cls.read_manifest(root)
-            if data["spec_hash"] != spec_hash:
-                raise SweepStoreError(
-                    f"'{root}' holds the output of a different sweep (spec hash "
-                    f"{data['spec_hash'][:12]}, this sweep {spec_hash[:12]}); use another "
-                    "output folder or delete it"
-                )
-            if chunk_size is not None and data["chunk_size"] != chunk_size:
-                raise SweepStoreError(
-                    f"'{root}' was written with chunk_size={data['chunk_size']}, not "
-                    f"{chunk_size}; pass chunk_size={data['chunk_size']} (or None) to resume"
-                )
-            if data["n_points"] != n_points:
-                raise SweepStoreError(f"'{root}/{MANIFEST}' is corrupt: n_points differs")
-            store = cls(root, spec_hash, n_points, data["chunk_size"])
-        else:
-            if root.exists() and not root.is_dir():
-                raise SweepStoreError(f"'{root}' exists and is not a folder")
-            if root.exists() and any(not p.name.startswith(_TMP_PREFIX) for p in root.iterdir()):
-                raise SweepStoreError(
-                    f"'{root}' is not empty and holds no sweep ({MANIFEST} missing); refusing "
-                    "to write into it"
-                )
+        if root.exists() and not root.is_dir():
+            raise SweepStoreError(f"'{root}' exists and is not a folder")
+        if not (root / MANIFEST).exists():
+            # Refuse a foreign folder before leaving a lock file in it.
+            cls._check_empty(root)
             root.mkdir(parents=True, exist_ok=True)
-            size = default_chunk_size if chunk_size is None else chunk_size
-            store = cls(root, spec_hash, n_points, size)
-            manifest = {
-                "format": FORMAT,
-                "format_version": FORMAT_VERSION,
-                "spec_hash": spec_hash,
-                "n_points": n_points,
-                "chunk_size": size,
-                "spec": dict(spec),
-            }
-            text = json.dumps(manifest, indent=1).encode()
-            _atomic_write(root / MANIFEST, lambda f: f.write(text))
-        store._remove_temporaries()
+        lock = _Lock(root / LOCK)
+        try:
+            # Decided under the lock: another sweep may have created the store meanwhile.
+            if (root / MANIFEST).exists():
+                store = cls._reopen(root, spec_hash, n_points, chunk_size)
+            else:
+                cls._check_empty(root)
+                store = cls._create(root, spec_hash, n_points, chunk_size, spec, default_chunk_size)
+            store._lock = lock
+            store._remove_temporaries()
+        except BaseException:
+            lock.release()
+            raise
         return store
+
+    @staticmethod
+    def _check_empty(root: Path) -> None:
+        if root.exists() and any(
+            not (p.name.startswith(_TMP_PREFIX) or p.name == LOCK) for p in root.iterdir()
+        ):
+            raise SweepStoreError(
+                f"'{root}' is not empty and holds no sweep ({MANIFEST} missing); refusing "
+                "to write into it"
+            )
+
+    @classmethod
+    def _reopen(cls, root: Path, spec_hash: str, n_points: int, chunk_size: int | None) -> Store:
+        data = cls.read_manifest(root)
+        if data["spec_hash"] != spec_hash:
+            raise SweepStoreError(
+                f"'{root}' holds the output of a different sweep (spec hash "
+                f"{data['spec_hash'][:12]}, this sweep {spec_hash[:12]}); use another "
+                "output folder or delete it"
+            )
+        if chunk_size is not None and data["chunk_size"] != chunk_size:
+            raise SweepStoreError(
+                f"'{root}' was written with chunk_size={data['chunk_size']}, not "
+                f"{chunk_size}; pass chunk_size={data['chunk_size']} (or None) to resume"
+            )
+        if data["n_points"] != n_points:
+            raise SweepStoreError(f"'{root}/{MANIFEST}' is corrupt: n_points differs")
+        return cls(root, spec_hash, n_points, data["chunk_size"])
+
+    @classmethod
+    def _create(
+        cls,
+        root: Path,
+        spec_hash: str,
+        n_points: int,
+        chunk_size: int | None,
+        spec: Mapping[str, Any],
+        default_chunk_size: int,
+    ) -> Store:
+        size = default_chunk_size if chunk_size is None else chunk_size
+        manifest = {
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "spec_hash": spec_hash,
+            "n_points": n_points,
+            "chunk_size": size,
+            "spec": dict(spec),
+        }
+        text = json.dumps(manifest, indent=1).encode()
+        _atomic_write(root / MANIFEST, lambda f: f.write(text))
+        return cls(root, spec_hash, n_points, size)
 
     def _remove_temporaries(self) -> None:
         # Left by a run killed while writing; never a complete chunk.

@@ -110,6 +110,12 @@ def add_parsers(sub: Any) -> None:
     ly.add_argument("-n", type=int, default=1, help="number of exponents, 1..16 (1)")
     ly.add_argument("--method", choices=("variational", "divergence"), default="variational")
     ly.add_argument("--renorm", type=_positive, help="re-orthonormalisation interval [s]")
+    ly.add_argument(
+        "--integrator",
+        choices=("dopri5", "dop853", "rodas", "auto"),
+        default="dopri5",
+        help="integration method of the trajectory and its tangent vectors (dopri5)",
+    )
 
     po = sub.add_parser(
         "poincare",
@@ -241,6 +247,7 @@ def _cmd_lyapunov(args: argparse.Namespace) -> int:
         atol=scene.run.atol,
         method=args.method,
         friction=args.friction,
+        integrator=args.integrator,
     )
     print(
         f"{scene.name}: {args.method} Lyapunov exponents over "

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from . import __version__, analysis_cli, sweep_cli
+from . import __version__, analysis_cli, bench_cli, sweep_cli
 from .errors import InputError, IntegrationError
 from .scenes import Scene, list_scenes, load_scene
 
@@ -117,6 +117,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     anim.add_argument("--t-end", type=float, help="simulate up to this time [s]")
     sweep_cli.add_parser(sub)
+    _COMMANDS["bench"] = bench_cli.add_parser(sub)
     analysis_cli.add_parsers(sub)
     return parser
 

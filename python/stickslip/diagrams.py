@@ -1,5 +1,6 @@
-"""Orbit (bifurcation) diagrams, basins of attraction and resonance curves: each one sweep,
-computed once into a data object whose ``plot(ax=None)`` draws it and never integrates."""
+"""Orbit (bifurcation) diagrams, basins of attraction, resonance curves and Lyapunov exponents
+against a parameter: each one sweep, computed once into a data object whose ``plot(ax=None)``
+draws it and never integrates; :func:`sweep_displays` picks them for a finished sweep."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from ._sweep_grid import _PARAM_INDEX
 from .errors import OptionError
 from .fixed_points import FixedPoint
 from .fixed_points import fixed_points as find_fixed_points
+from .lyapunov_map import LyapunovMap
 from .params import SHORTHANDS, Params
 from .sweep import sweep
 
@@ -29,11 +31,15 @@ __all__ = [
     "FAILED",
     "NO_MATCH",
     "Basins",
+    "Display",
+    "ExponentCurve",
     "OrbitDiagram",
     "ResonanceCurve",
     "basins",
+    "grid_fixed_points",
     "orbit_diagram",
     "resonance_curve",
+    "sweep_displays",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -244,6 +250,24 @@ def _param_key(key: str) -> bool:
     return key in SHORTHANDS or key in _PARAM_INDEX
 
 
+def grid_fixed_points(
+    params: Params, axes: Sequence[tuple[str, npt.ArrayLike]], *, stable_only: bool = True
+) -> list[FixedPoint]:
+    """The (stable) fixed points at every combination of the parameter values among ``axes``
+    (``(key, values)`` pairs; initial-state keys are ignored), for matching the final states of
+    a sweep over them: equal configurations keep one label, so one basin spans the values."""
+    pkeys = [(k, np.atleast_1d(np.asarray(v, dtype=float))) for k, v in axes if _param_key(k)]
+    combos: list[dict[str, float]] = [{}]
+    for k, v in pkeys:
+        combos = [{**c, k: float(val)} for c in combos for val in np.unique(v)]
+    return [
+        fp
+        for c in combos
+        for fp in find_fixed_points(params.replace(**c) if c else params)
+        if fp.stable or not stable_only
+    ]
+
+
 def basins(
     params: Params | None,
     x: tuple[str, npt.ArrayLike],
@@ -273,17 +297,7 @@ def basins(
     base = Params() if params is None else params
     fps = fixed_points
     if fps is None:
-        axes = [(k, np.atleast_1d(np.asarray(v, dtype=float))) for k, v in (x, y)]
-        pkeys = [(k, v) for k, v in axes if _param_key(k)]
-        combos: list[dict[str, float]] = [{}]
-        for k, v in pkeys:
-            combos = [{**c, k: float(val)} for c in combos for val in np.unique(v)]
-        fps = [
-            fp
-            for c in combos
-            for fp in find_fixed_points(base.replace(**c) if c else base)
-            if fp.stable or not stable_only
-        ]
+        fps = grid_fixed_points(base, [x, y], stable_only=stable_only)
     ds = sweep(
         base,
         {yk: yv, xk: xv},
@@ -296,3 +310,76 @@ def basins(
     )
     labels = tuple(json.loads(ds.attrs["attractor_labels"]))
     return Basins(ds, xk, yk, labels)
+
+
+@dataclass(frozen=True, eq=False)
+class ExponentCurve:
+    """Lyapunov exponents (a sweep's ``lyapunov`` measure) against one swept parameter."""
+
+    data: xr.Dataset
+    parameter: str
+
+    @property
+    def values(self) -> Array:
+        """The parameter values, shape ``(n,)``."""
+        return np.asarray(self.data[self.parameter].values, dtype=float)
+
+    @property
+    def exponents(self) -> Array:
+        """The exponents per value, largest first, shape ``(n, k)`` (NaN where failed)."""
+        return np.asarray(self.data["lyapunov"].values, dtype=float)
+
+    def plot(self, ax: Axes | None = None, **kwargs: Any) -> list[Line2D]:
+        """Draws each exponent against the parameter, with the zero line; returns the lines."""
+        ax = _axes(ax)
+        lam = self.exponents
+        lines: list[Line2D] = []
+        for j in range(lam.shape[1]):
+            style = {"marker": ".", "label": rf"$\lambda_{{{j + 1}}}$", **kwargs}
+            lines += ax.plot(self.values, lam[:, j], **style)
+        ax.axhline(0.0, color="0.5", lw=0.5)
+        ax.set_xlabel(self.parameter)
+        ax.set_ylabel("Lyapunov exponent [1/s]")
+        if 1 < len(lines) <= 8:
+            ax.legend(loc="best", fontsize="small")
+        return lines
+
+
+#: What :func:`sweep_displays` returns: one plottable object per figure.
+Display = OrbitDiagram | ResonanceCurve | Basins | ExponentCurve | LyapunovMap
+
+
+def sweep_displays(ds: xr.Dataset) -> list[tuple[str, Display]]:
+    """The figures that show a finished sweep, by what was measured over how many axes.
+
+    ``(name, display)`` pairs, each display with ``plot(ax=None)``: over one swept key, the
+    orbit diagram (``poincare``), the resonance curve (``extrema``) and the exponents
+    (``lyapunov``); over a product grid of two keys, the basins of attraction (``attractor``)
+    and the map of the largest exponent (``lyapunov``), the second key horizontal. Other
+    combinations (final states only, three keys, ...) have no figure: the list is then empty.
+    """
+    measures = set(ds.attrs.get("measures", ()))
+    dims = tuple(str(d) for d in ds["status"].dims)
+    if dims == ("point",):
+        keys = tuple(str(c) for c in ds.coords if ds[c].dims == ("point",) and c != "point")
+        product = False
+    else:
+        keys, product = dims, True
+    out: list[tuple[str, Display]] = []
+    if len(keys) == 1:
+        (key,) = keys
+        variable = str(ds.attrs.get("variable", ""))
+        if "poincare" in measures:
+            out.append(("orbit_diagram", OrbitDiagram(ds, key, variable)))
+        if "extrema" in measures:
+            out.append(("resonance_curve", ResonanceCurve(ds, key, variable)))
+        if "lyapunov" in measures:
+            out.append(("lyapunov", ExponentCurve(ds, key)))
+    elif len(keys) == 2 and product:
+        y, x = keys
+        if "attractor" in measures:
+            labels = tuple(json.loads(ds.attrs["attractor_labels"]))
+            out.append(("basins", Basins(ds, x, y, labels)))
+        if "lyapunov" in measures:
+            out.append(("lyapunov_map", LyapunovMap.from_sweep(ds, x, y)))
+    return out

@@ -143,6 +143,14 @@ def _count(name: str, value: object, low: int, high: int | None = None) -> int:
     return int(value)
 
 
+def _integrator(name: object) -> str:
+    if name not in _core.METHODS:
+        raise OptionError(
+            f"integrator must be one of {tuple(_core.METHODS)}, got {name!r}", "integrator"
+        )
+    return str(name)
+
+
 def _common(
     method: str, friction: str, transient: float, renorm_interval: float | None
 ) -> tuple[float, float]:
@@ -178,6 +186,7 @@ def lyapunov(
     max_spread: float = 12.0,
     history_points: int = 400,
     max_steps: int = 100_000_000,
+    integrator: str = "dopri5",
 ) -> LyapunovResult:
     """The ``n`` largest Lyapunov exponents of the trajectory from ``y0``.
 
@@ -210,6 +219,12 @@ def lyapunov(
         Initial state (default the zero state).
     rtol, atol : float
         Integrator tolerances (of trajectory and tangent vectors alike).
+    integrator : str
+        Integration method of the trajectory with its tangent vectors (or of the pair of
+        trajectories): one of ``stickslip.simulate``'s methods. ``"rodas"`` (or ``"auto"``)
+        takes long steps through the stiff stick phases of the ``tanh`` model; it pays an LU
+        decomposition of the whole variational system, ``16 (n + 1)`` unknowns, per step, so it
+        is the faster choice for few exponents (see ``docs/analysis.md`` for measurements).
 
     Returns
     -------
@@ -237,6 +252,7 @@ def lyapunov(
         trace=k == 16 and method == "variational",
         d0=_real("d0", d0, positive=True),
         max_steps=_count("max_steps", max_steps, 1),
+        integrator=_integrator(integrator),
     )
     exponents = np.asarray(raw["exponents"], dtype=float)
     # QR order converges to decreasing order; a finite run can leave near-equal ones swapped.

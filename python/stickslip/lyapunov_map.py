@@ -1,8 +1,9 @@
-"""The largest Lyapunov exponent over a grid of two parameters, run on the sweep engine's point
-tables and thread pools."""
+"""The largest Lyapunov exponent over a grid of two parameters: a sweep with the ``lyapunov``
+measure, so it runs in parallel, in chunks, resumably and on Dask like any other sweep."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -10,13 +11,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
 from .errors import OptionError
-from .lyapunov import _common, _count, _real, _span
+from .lyapunov import _common, _count, _integrator, _real, _span
 from .params import PARAM_NAMES, SHORTHANDS, Params
-from .simulate import _state, _tolerance
 
 if TYPE_CHECKING:
+    import xarray as xr
     from matplotlib.artist import Artist
     from matplotlib.axes import Axes
 
@@ -43,6 +43,8 @@ class LyapunovMap:
         Per-point failure message (row-major), empty for successful points.
     method : str
         The estimator used.
+    data : xarray.Dataset or None
+        The sweep behind the map (dims ``(y_name, x_name, exponent)``; ``nfev``, the settings).
     """
 
     x_name: str
@@ -53,6 +55,7 @@ class LyapunovMap:
     status: npt.NDArray[np.int8]
     messages: list[str]
     method: str
+    data: xr.Dataset | None = None
 
     def plot(self, ax: Axes | None = None, *, cmap: str = "RdBu_r", **kwargs: Any) -> list[Artist]:
         """The map as a colour image centred on zero (red: positive, chaotic), with a colour
@@ -72,15 +75,40 @@ class LyapunovMap:
         ax.set_ylabel(self.y_name)
         return [mesh, bar.ax]
 
+    @classmethod
+    def from_sweep(cls, ds: xr.Dataset, x_name: str, y_name: str) -> LyapunovMap:
+        """The map of a finished sweep with the ``lyapunov`` measure over a product grid of
+        ``y_name`` x ``x_name`` (as :func:`stickslip.load_sweep` returns it)."""
+        import json
 
-def _axis(name: str, values: object) -> tuple[int, Array]:
+        if "lyapunov" not in ds:
+            raise OptionError("the sweep has no 'lyapunov' measure", "measures")
+        lam = ds["lyapunov"].isel(exponent=0).transpose(y_name, x_name)
+        status = ds["status"].transpose(y_name, x_name)
+        messages = ds["message"].transpose(y_name, x_name)
+        return cls(
+            x_name=x_name,
+            y_name=y_name,
+            x=np.asarray(ds[x_name].values, dtype=float),
+            y=np.asarray(ds[y_name].values, dtype=float),
+            exponent=np.asarray(lam.values, dtype=float),
+            status=np.asarray(status.values, dtype=np.int8),
+            messages=[str(m) for m in np.asarray(messages.values).ravel()],
+            method=str(json.loads(ds.attrs["lyapunov"])["method"]),
+            data=ds,
+        )
+
+
+def _axis(name: object, values: object) -> Array:
+    if not isinstance(name, str):
+        raise OptionError(f"the map's axes are (parameter name, values), got {name!r}", "grid")
     key = SHORTHANDS[name][0] if name in SHORTHANDS else name
     if key not in PARAM_NAMES:
         raise OptionError(f"unknown parameter '{name}' for the map", "grid")
     arr = np.asarray(values, dtype=float).ravel()
     if arr.size == 0 or not np.all(np.isfinite(arr)):
         raise OptionError(f"values of '{name}' must be finite and not empty", "grid")
-    return PARAM_NAMES.index(key), arr
+    return arr
 
 
 def lyapunov_map(
@@ -98,52 +126,57 @@ def lyapunov_map(
     atol: float = 1e-10,
     d0: float = 1e-8,
     max_steps: int = 100_000_000,
+    integrator: str = "dopri5",
     workers: int | None = None,
+    backend: str = "local",
+    out: str | os.PathLike[str] | None = None,
+    chunk_size: int | None = None,
+    client: Any = None,
+    scheduler: str | None = None,
+    progress: bool = False,
 ) -> LyapunovMap:
     """The largest Lyapunov exponent on the grid ``x[0] = x[1][j]``, ``y[0] = y[1][i]``.
 
-    The grid is a table of points of the sweep engine (``stickslip.sweep``), run in parallel on
-    its thread pools (``workers`` threads, default all cores) with its per-point status codes:
-    a failing point is recorded and the others go on. A shorthand name (``"kappa"``) sets both
-    oscillators. Each point is :func:`lyapunov` with ``n=1``.
+    This is :func:`stickslip.sweep` with the ``lyapunov`` measure over the product grid
+    ``{y[0]: y[1], x[0]: x[1]}``: the points run in parallel in Rust (``workers`` threads,
+    default all cores, or Dask tasks with ``backend="dask"``), each with its own status, so a
+    failing point is recorded and the others go on; with ``out`` every finished chunk is stored
+    at once and a rerun computes only the missing ones. A shorthand name (``"kappa"``) sets both
+    oscillators. Each point is :func:`lyapunov` with ``n=1`` (``method`` is its estimator,
+    ``integrator`` its integration method); the numbers do not depend on ``workers``, the
+    chunking or the backend.
     """
-    params = Params() if params is None else params
+    xv, yv = _axis(x[0], x[1]), _axis(y[0], y[1])
     t0, t1 = _span(t_span)
     tr, tau = _common(method, friction, transient, renorm_interval)
-    (xi, xv), (yi, yv) = _axis(x[0], x[1]), _axis(y[0], y[1])
-    index = [xi, yi]
-    cols: list[Array] = [np.tile(xv, yv.size), np.repeat(yv, xv.size)]
-    for name, column in ((x[0], cols[0]), (y[0], cols[1])):
-        if name in SHORTHANDS:
-            index.append(PARAM_NAMES.index(SHORTHANDS[name][1]))
-            cols.append(column)
-    table = np.ascontiguousarray(np.column_stack(cols))
-    threads = None if workers is None else _count("workers", workers, 1)
-    raw = _core.lyapunov_map(
-        params.as_array(),
-        _state(y0, "y0"),
-        index,
-        table,
+    if not tr < t1 - t0:
+        raise OptionError(
+            f"transient must be shorter than the span {t1 - t0:g}, got {transient!r}", "transient"
+        )
+    from .sweep import sweep
+
+    ds = sweep(
+        params,
+        {y[0]: yv, x[0]: xv},
         (t0, t1),
-        rtol=_tolerance("rtol", rtol),
-        atol=_tolerance("atol", atol),
-        friction=friction,
-        method=method,
-        n_exponents=1,
+        y0=y0,
+        measures=("lyapunov",),
         transient=tr,
+        n_exponents=1,
+        lyapunov_method=method,
         renorm_interval=tau,
         d0=_real("d0", d0, positive=True),
+        rtol=rtol,
+        atol=atol,
         max_steps=_count("max_steps", max_steps, 1),
-        threads=threads,
+        method=_integrator(integrator),
+        friction=friction,
+        backend=backend,
+        workers=workers,
+        out=out,
+        chunk_size=chunk_size,
+        client=client,
+        scheduler=scheduler,
+        progress=progress,
     )
-    shape = (yv.size, xv.size)
-    return LyapunovMap(
-        x_name=x[0],
-        y_name=y[0],
-        x=xv,
-        y=yv,
-        exponent=np.asarray(raw["exponents"])[:, 0].reshape(shape),
-        status=np.asarray(raw["status"]).reshape(shape),
-        messages=list(raw["message"]),
-        method=method,
-    )
+    return LyapunovMap.from_sweep(ds, x[0], y[0])

@@ -18,6 +18,11 @@ ending in ``.toml`` relative to the extending file), and the tables
 ``[outputs]``
     ``figures``: a list of :data:`FIGURE_KINDS`; ``data``: write the solution;
     ``fixed_points``: compute and write the equilibria of the scene's parameters.
+``[model]``
+    ``parts``: the parts of the system that exist, as names of :data:`~stickslip.PART_NAMES`
+    (block 1 on the belt is always there; default: every part), see :class:`~stickslip.Parts`;
+    the state, ``[initial]`` and the solution then hold the present parts only.
+    ``friction``: the friction law, ``"tanh"`` (default, Eq. (3)) or ``"switch"``.
 
 ``extends`` merges tables key by key, the extending file winning; ``t_end`` and ``t_span``
 replace each other, and so do a shorthand and the indexed keys it sets. Every error names the
@@ -44,10 +49,11 @@ import numpy as np
 import numpy.typing as npt
 
 from ._scene_schema import FIGURE_KINDS, METHODS, TABLES, SceneError, check_file
-from .errors import ParameterError
+from .errors import OptionError, ParameterError
 from .params import SHORTHANDS, Params
+from .parts import Parts
 from .simulate import simulate
-from .solution import STATE_NAMES, Solution
+from .solution import Solution
 
 __all__ = [
     "FIGURE_KINDS",
@@ -143,8 +149,9 @@ class Scene:
         Identity and one-line description.
     params : Params
         The model parameters.
-    y0 : ndarray, shape (16,)
-        Initial state in :data:`~stickslip.STATE_NAMES` order.
+    y0 : ndarray, shape (n_states,)
+        Initial state in the order of ``parts.state_names`` (:data:`~stickslip.STATE_NAMES`
+        for the full model).
     run : RunOptions or None
         Integrator options; None when the outputs need no simulation.
     outputs : Outputs
@@ -153,6 +160,10 @@ class Scene:
         The scene's file (None when it has no file system path).
     texts : tuple of (str, str)
         ``(file label, TOML text)`` of the scene and every scene it extends, the scene first.
+    parts : Parts
+        The parts of the system that exist (``[model].parts``; default every part).
+    friction : str
+        The friction law (``[model].friction``; default ``"tanh"``).
     """
 
     name: str
@@ -163,10 +174,12 @@ class Scene:
     outputs: Outputs
     source: Path | None = None
     texts: tuple[tuple[str, str], ...] = field(default=(), repr=False)
+    parts: Parts = field(default_factory=Parts)
+    friction: str = "tanh"
 
     def initial_state(self) -> dict[str, float]:
         """The initial state keyed by state name."""
-        return {n: float(v) for n, v in zip(STATE_NAMES, self.y0, strict=True)}
+        return {n: float(v) for n, v in zip(self.parts.state_names, self.y0, strict=True)}
 
     def simulate(self, *, dense_output: bool = False) -> Solution:
         """Runs the scene with its options (raises :class:`~stickslip.IntegrationError`)."""
@@ -184,6 +197,8 @@ class Scene:
             max_step=run.max_step,
             max_steps=run.max_steps,
             method=run.method,
+            friction=self.friction,
+            parts=self.parts,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -201,6 +216,7 @@ class Scene:
                 "fixed_points": self.outputs.fixed_points,
             },
             "texts": [{"file": label, "text": text} for label, text in self.texts],
+            "model": {"parts": list(self.parts.present), "friction": self.friction},
         }
 
 
@@ -440,9 +456,18 @@ def load_scene(name_or_path: str | Path, *, overrides: Mapping[str, Any] | None 
         data=bool(out_table.get("data", True)),
         fixed_points=bool(out_table.get("fixed_points", False)),
     )
-    y0 = np.zeros(len(STATE_NAMES))
+    parts = _build_parts(chain, merged)
+    names = parts.state_names
+    y0 = np.zeros(len(names))
     for key, value in merged.get("initial", {}).items():
-        y0[STATE_NAMES.index(key)] = float(value)
+        if key not in names:
+            src = next(src for src, data in chain if key in data.get("initial", {}))
+            raise SceneError(
+                src.label,
+                f"state '{key}' is not part of this scene's model (its states: {' '.join(names)})",
+                f"[initial].{key}",
+            )
+        y0[names.index(key)] = float(value)
     y0.setflags(write=False)
     run = _build_run(leaf.label, merged.get("run", {}), outputs.needs_solution)
     return Scene(
@@ -454,4 +479,18 @@ def load_scene(name_or_path: str | Path, *, overrides: Mapping[str, Any] | None 
         outputs=outputs,
         source=leaf.path,
         texts=tuple((src.label, src.text) for src, _ in chain if src.label != "<overrides>"),
+        parts=parts,
+        friction=str(merged.get("model", {}).get("friction", "tanh")),
     )
+
+
+def _build_parts(chain: list[tuple[_Source, dict[str, Any]]], merged: dict[str, Any]) -> Parts:
+    model = merged.get("model", {})
+    if "parts" not in model:
+        return Parts()
+    try:
+        return Parts.only(*model["parts"])
+    except OptionError as exc:
+        # Name the file that set the inconsistent list (the first in the chain that has one).
+        src = next(src for src, data in chain if "parts" in data.get("model", {}))
+        raise SceneError(src.label, str(exc), "[model].parts") from None

@@ -6,6 +6,7 @@ import math
 import numbers
 import warnings
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -27,6 +28,7 @@ from .errors import (
 )
 from .events import Event
 from .params import Params
+from .parts import Parts, as_parts
 from .solution import STATE_NAMES, Solution
 
 __all__ = ["rhs", "simulate", "zero_state"]
@@ -71,17 +73,20 @@ def _real_array(
         raise error(f"{what} must be {expected}: {exc}", what) from None
 
 
-def checked_state(y: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
-    """``y`` as a C-contiguous float array of shape (16,), finite; else InitialStateError."""
-    arr = _real_array(y, what, InitialStateError, "an array of 16 real numbers")
-    if arr.shape != (len(STATE_NAMES),):
-        raise InitialStateError(f"{what} must have shape (16,), got {arr.shape}", what)
+def checked_state(
+    y: npt.ArrayLike, what: str, names: tuple[str, ...] = STATE_NAMES
+) -> npt.NDArray[np.float64]:
+    """``y`` as a C-contiguous float array of shape ``(len(names),)`` (default 16), finite;
+    else InitialStateError."""
+    n = len(names)
+    arr = _real_array(y, what, InitialStateError, f"an array of {n} real numbers")
+    if arr.shape != (n,):
+        hint = "" if n == len(STATE_NAMES) else f" (the states {' '.join(names)})"
+        raise InitialStateError(f"{what} must have shape ({n},){hint}, got {arr.shape}", what)
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
         i = int(bad[0])
-        raise InitialStateError(
-            f"{what}[{i}] ({STATE_NAMES[i]}) must be finite, got {arr[i]}", what
-        )
+        raise InitialStateError(f"{what}[{i}] ({names[i]}) must be finite, got {arr[i]}", what)
     return arr
 
 
@@ -90,11 +95,13 @@ def zero_state() -> npt.NDArray[np.float64]:
     return np.zeros(len(STATE_NAMES))
 
 
-def _state(y: npt.ArrayLike | None, what: str) -> npt.NDArray[np.float64]:
-    """``y`` as a checked float array of shape (16,); ``None`` is the zero state."""
+def _state(
+    y: npt.ArrayLike | None, what: str, names: tuple[str, ...] = STATE_NAMES
+) -> npt.NDArray[np.float64]:
+    """``y`` as a checked float array of shape ``(len(names),)``; ``None`` is the zero state."""
     if y is None:
-        return zero_state()
-    return checked_state(y, what)
+        return np.zeros(len(names))
+    return checked_state(y, what, names)
 
 
 def _positive(
@@ -112,11 +119,11 @@ def _positive(
     raise OptionError(f"{name} must be a positive number, got {value!r}", name)
 
 
-def _tolerance(name: str, value: float | npt.ArrayLike) -> list[float]:
-    arr = np.atleast_1d(_real_array(value, name, OptionError, "a number or 16 numbers"))
-    if arr.ndim != 1 or arr.size not in (1, len(STATE_NAMES)):
+def _tolerance(name: str, value: float | npt.ArrayLike, n: int = len(STATE_NAMES)) -> list[float]:
+    arr = np.atleast_1d(_real_array(value, name, OptionError, f"a number or {n} numbers"))
+    if arr.ndim != 1 or arr.size not in (1, n):
         raise OptionError(
-            f"{name} must be a scalar or have 16 entries, got shape {arr.shape}", name
+            f"{name} must be a scalar or have {n} entries, got shape {arr.shape}", name
         )
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise OptionError(f"{name} must be positive and finite, got {value!r}", name)
@@ -171,6 +178,7 @@ def simulate(
     method: str = "dopri5",
     warn_stiff: bool = True,
     raise_on_failure: bool = True,
+    parts: Parts | Sequence[str] | None = None,
 ) -> Solution:
     """Integrates the paper's Eq. (1)-(5) with an adaptive method of Hairer's family.
 
@@ -180,9 +188,10 @@ def simulate(
         Model parameters; ``None`` is the paper's Section 2 set.
     t_span : (float, float)
         Start and end time [s]; an end before the start integrates backwards.
-    y0 : array_like, shape (16,), optional
-        Initial state in :data:`STATE_NAMES` order; ``None`` is the paper's zero state.
-    rtol, atol : float or array_like of shape (16,)
+    y0 : array_like, shape (n_states,), optional
+        Initial state in :data:`STATE_NAMES` order (16 components; with ``parts``, those of
+        :func:`~stickslip.state_names`); ``None`` is the paper's zero state.
+    rtol, atol : float or array_like of shape (n_states,)
         Relative and absolute tolerances of Hairer's componentwise error norm.
     t_eval : array_like, optional
         Output times, inside ``t_span`` and strictly monotone; default: every accepted step.
@@ -228,6 +237,12 @@ def simulate(
         If True (default), a numerical failure raises an
         :class:`~stickslip.errors.IntegrationError` carrying the time and the partial solution;
         if False, the partial solution is returned with ``status = -1``.
+    parts : Parts or sequence of str, optional
+        The parts of the system that exist (:class:`~stickslip.Parts`, or the names of the
+        present parts, block 1 always being there); default: all of them. Absent parts are not
+        integrated: the state holds only the present ones (``Parts.only("friction")`` is the
+        classic 1-DOF stick-slip oscillator, states ``x1 x1_dot``), and ``solution.y``,
+        ``solution["x1"]`` and ``y0`` follow that layout.
 
     Returns
     -------
@@ -256,9 +271,11 @@ def simulate(
         raise TimeSpanError(f"t_span must be finite, got {(t0, t1)}", "t_span")
     if t0 == t1:
         raise TimeSpanError(f"t_span is empty: start and end are both {t0}", "t_span")
-    y0_arr = _state(y0, "y0")
-    rtol_l = _tolerance("rtol", rtol)
-    atol_l = _tolerance("atol", atol)
+    model = as_parts(parts)
+    names = model.state_names
+    y0_arr = _state(y0, "y0", names)
+    rtol_l = _tolerance("rtol", rtol, len(names))
+    atol_l = _tolerance("atol", atol, len(names))
     _positive("max_step", max_step, allow_inf=True)
     _positive("first_step", first_step, allow_none=True)
     for name, value, least, most in (
@@ -295,25 +312,29 @@ def simulate(
             raise EventError(
                 f"events[{i}] must be a stickslip.Event, got {type(ev).__name__}", "events"
             )
-    raw = _core.solve(
-        params.as_array(),
-        (t0, t1),
-        y0_arr,
-        rtol=rtol_l,
-        atol=atol_l,
-        t_eval=te,
-        dense_output=bool(dense_output),
-        max_step=float(max_step),
-        first_step=None if first_step is None else float(first_step),
-        max_steps=int(max_steps),
-        events=[ev._spec() for ev in evs],
-        stiffness_interval=int(stiffness_interval),
-        stop_on_stiffness=bool(stop_on_stiffness),
-        event_scan=int(event_scan),
-        friction=friction,
-        method=method,
-    )
-    solution = Solution(raw, params, evs, friction)
+    options: dict[str, Any] = {
+        "rtol": rtol_l,
+        "atol": atol_l,
+        "t_eval": te,
+        "dense_output": bool(dense_output),
+        "max_step": float(max_step),
+        "first_step": None if first_step is None else float(first_step),
+        "max_steps": int(max_steps),
+        "events": [ev._spec() for ev in evs],
+        "stiffness_interval": int(stiffness_interval),
+        "stop_on_stiffness": bool(stop_on_stiffness),
+        "event_scan": int(event_scan),
+        "friction": friction,
+        "method": method,
+    }
+    # The full model keeps its own entry point; a reduced one names its present parts.
+    if model.is_full:
+        raw = _core.solve(params.as_array(), (t0, t1), y0_arr, **options)
+    else:
+        raw = _core.solve_reduced(
+            params.as_array(), list(model.present), (t0, t1), y0_arr, **options
+        )
+    solution = Solution(raw, params, evs, friction, parts=model)
     if raw["failure"] is not None and raise_on_failure:
         kind, t_fail = raw["failure"]
         raise _FAILURES.get(kind, IntegrationError)(solution.message, t_fail, solution)
@@ -360,10 +381,21 @@ def _stiffness_message(
     )
 
 
-def rhs(params: Params | None, y: npt.ArrayLike, t: float = 0.0) -> npt.NDArray[np.float64]:
-    """The right-hand side ``dy/dt`` of Eq. (1) at state ``y`` (shape ``(16,)``).
+def rhs(
+    params: Params | None,
+    y: npt.ArrayLike,
+    t: float = 0.0,
+    *,
+    parts: Parts | Sequence[str] | None = None,
+) -> npt.NDArray[np.float64]:
+    """The right-hand side ``dy/dt`` of Eq. (1) at state ``y`` (shape ``(16,)``, or that of
+    :func:`~stickslip.state_names` with ``parts``: only the present parts are evaluated).
 
     The model is autonomous, so ``t`` is accepted for ``solve_ivp`` compatibility only.
     """
     params = Params() if params is None else params
+    model = as_parts(parts)
+    if not model.is_full:
+        y_arr = _state(y, "y", model.state_names)
+        return _core.reduced_rhs(params.as_array(), list(model.present), y_arr)
     return _core.rhs(params.as_array(), _state(y, "y"))

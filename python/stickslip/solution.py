@@ -11,6 +11,7 @@ import numpy.typing as npt
 from . import _core
 from .events import QUANTITY_NAMES, Event
 from .params import Params
+from .parts import Parts
 
 __all__ = ["STATE_NAMES", "Solution", "Stats"]
 
@@ -65,12 +66,14 @@ class Solution:
     ----------
     t : ndarray, shape (n_points,)
         Output times.
-    y : ndarray, shape (16, n_points)
-        States at ``t``, rows in :data:`STATE_NAMES` order.
+    y : ndarray, shape (n_states, n_points)
+        States at ``t``, rows in :attr:`state_names` order (16 rows, :data:`STATE_NAMES`, for
+        the full model).
     t_events, y_events : list of ndarray
-        Per event: the crossing times, shape ``(k,)``, and states, shape ``(k, 16)``.
+        Per event: the crossing times, shape ``(k,)``, and states, shape ``(k, n_states)``.
     sol : callable or None
-        ``sol(t)`` evaluates the continuous solution (shape ``(16,)`` or ``(16, len(t))``)
+        ``sol(t)`` evaluates the continuous solution (shape ``(n_states,)`` or
+        ``(n_states, len(t))``)
         when ``dense_output=True`` was asked for.
     nfev, njev, nlu : int
         Right-hand-side evaluations; Jacobian evaluations and LU decompositions (RODAS only;
@@ -89,6 +92,11 @@ class Solution:
         The events that were watched.
     friction : {"tanh", "switch"}
         The friction law of the run.
+    parts : Parts
+        The parts of the system that were integrated (every one unless ``simulate`` was given
+        ``parts``).
+    state_names : tuple of str
+        Names of the rows of ``y``: :data:`STATE_NAMES`, or the reduced layout's.
     modes : list of (float, int)
         ``friction="switch"`` only (else empty): the mode code of both blocks from each time on,
         the initial mode first, then one entry per change. The code is ``b1 + 4 b2`` with the
@@ -106,7 +114,11 @@ class Solution:
         params: Params,
         events: tuple[Event, ...],
         friction: str = "tanh",
+        parts: Parts | None = None,
     ) -> None:
+        self.parts = Parts() if parts is None else parts
+        self.state_names: tuple[str, ...] = self.parts.state_names
+        self._index = {name: i for i, name in enumerate(self.state_names)}
         self.t: Array = raw["t"]
         # (n_points, 16) row-major from the core; the transpose is a view, not a copy.
         self.y: Array = raw["y"].T
@@ -142,9 +154,14 @@ class Solution:
 
     def __getitem__(self, name: str) -> Array:
         """A state component (``sol["phi1"]``) or an observable (``sol["N1"]``) at ``t``."""
-        if name in _STATE_INDEX:
-            row: Array = self.y[_STATE_INDEX[name]]
+        if name in self._index:
+            row: Array = self.y[self._index[name]]
             return row
+        if name in _STATE_INDEX:
+            raise KeyError(
+                f"state '{name}' is not part of this model (its states: "
+                f"{' '.join(self.state_names)})"
+            )
         return self.observable(name)
 
     def observable(self, name: str) -> Array:
@@ -167,6 +184,18 @@ class Solution:
                 f"'{name}' exists only for friction='switch' (this run: {self.friction!r})"
             )
         states = np.ascontiguousarray(self.y.T)
+        if not self.parts.is_full:
+            try:
+                reduced: Array = _core.reduced_quantity(
+                    self.params.as_array(),
+                    list(self.parts.present),
+                    name,
+                    states,
+                    self._mode_at_t,
+                )
+            except ValueError as exc:  # an observable of an absent part
+                raise KeyError(str(exc)) from None
+            return reduced
         values: Array = _core.quantity(self.params.as_array(), name, states, self._mode_at_t)
         return values
 

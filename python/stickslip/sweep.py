@@ -15,7 +15,7 @@ import numpy.typing as npt
 from . import __version__, _core
 from ._sweep_backends import ChunkArrays, Progress, run_dask, run_local
 from ._sweep_grid import GridLike, make_grid
-from ._sweep_plan import MEASURES, SweepPlan, default_transient
+from ._sweep_plan import LYAPUNOV_METHODS, MEASURES, SweepPlan, default_transient
 from ._sweep_store import Store
 from .errors import InputError, OptionError, SweepStoreError, TimeSpanError
 from .events import QUANTITY_NAMES, Event
@@ -125,6 +125,11 @@ def make_plan(
     stick_threshold: float = 1e-3,
     fixed_points: Sequence[FixedPoint] | npt.ArrayLike | None = None,
     attractor_tol: float = 0.05,
+    n_exponents: int = 1,
+    lyapunov_method: str = "variational",
+    renorm_interval: float | None = None,
+    max_spread: float = 12.0,
+    d0: float = 1e-8,
     rtol: float | npt.ArrayLike = 1e-6,
     atol: float | npt.ArrayLike = 1e-9,
     max_step: float = math.inf,
@@ -177,6 +182,9 @@ def make_plan(
     ):
         raise OptionError(f"attractor_tol must be >= 0, got {attractor_tol!r}", "attractor_tol")
     states, ids, labels = _attractors(fixed_points, params, "attractor" in chosen)
+    lyap = _lyapunov_settings(
+        "lyapunov" in chosen, span, n_exponents, lyapunov_method, renorm_interval, max_spread, d0
+    )
     if method not in METHODS:
         raise OptionError(f"method must be one of {METHODS}, got {method!r}", "method")
     if friction not in _core.FRICTION_LAWS:
@@ -213,7 +221,46 @@ def make_plan(
         attractor_ids=ids,
         attractor_labels=labels,
         attractor_tol=float(attractor_tol),
+        **lyap,
     )
+
+
+def _lyapunov_settings(
+    needed: bool,
+    span: tuple[float, float],
+    n_exponents: object,
+    method: object,
+    renorm_interval: object,
+    max_spread: object,
+    d0: object,
+) -> dict[str, Any]:
+    """The checked settings of the ``lyapunov`` measure (the defaults when it is not asked for,
+    so that they never change another sweep's hash)."""
+    if not needed:
+        return {}
+    if span[1] <= span[0]:
+        raise TimeSpanError("the lyapunov measure needs an increasing t_span", "t_span")
+    if method not in LYAPUNOV_METHODS:
+        raise OptionError(
+            f"lyapunov_method must be one of {LYAPUNOV_METHODS}, got {method!r}", "lyapunov_method"
+        )
+    most = 16 if method == "variational" else 1
+    k = _int("n_exponents", n_exponents, 1, most)
+    tau = (1.0 if method == "variational" else 0.5) if renorm_interval is None else renorm_interval
+    for name, value in (("renorm_interval", tau), ("max_spread", max_spread), ("d0", d0)):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not (math.isfinite(value) and value > 0)
+        ):
+            raise OptionError(f"{name} must be a finite positive number, got {value!r}", name)
+    return {
+        "n_exponents": k,
+        "lyapunov_method": str(method),
+        "renorm_interval": float(tau),  # type: ignore[arg-type]
+        "max_spread": float(max_spread),  # type: ignore[arg-type]
+        "d0": float(d0),  # type: ignore[arg-type]
+    }
 
 
 class _Results:
@@ -281,8 +328,11 @@ def sweep(
         ``max_crossings`` crossings of ``section`` after the transient, NaN-padded, with their
         count); ``extrema`` (min, max and half the peak-to-peak amplitude of ``variable`` after
         the transient); ``stick_fraction`` (fraction of the uniform sample after the transient
-        with ``|v_rel_i| < stick_threshold``, per oscillator); ``trajectory`` (the uniform sample
-        of all 16 components: the only measure that grows with ``n_samples``).
+        with ``|v_rel_i| < stick_threshold``, per oscillator); ``lyapunov`` (the
+        ``n_exponents`` largest Lyapunov exponents measured after the transient, largest first,
+        by :func:`~stickslip.lyapunov`'s estimator ``lyapunov_method``: a second integration per
+        point, of the variational equations or of a pair of trajectories); ``trajectory`` (the
+        uniform sample of all 16 components: the only measure that grows with ``n_samples``).
     backend : {"local", "dask"}
         ``local``: chunks one after the other in this process, each on ``workers`` threads
         (None: all cores). ``dask``: one Dask task per chunk on ``client``, on a client of
@@ -303,7 +353,10 @@ def sweep(
         ``max_crossings`` (64), ``n_samples`` (1000), ``stick_threshold`` (1e-3 m/s),
         ``fixed_points`` (a list of :class:`~stickslip.FixedPoint` or a (k, 16) array; default
         the stable fixed points of ``params``), ``attractor_tol`` (0.05, max-norm over all
-        components, angles modulo 2 pi), and the integrator options ``rtol``, ``atol``,
+        components, angles modulo 2 pi), ``n_exponents`` (1), ``lyapunov_method``
+        (``"variational"`` or ``"divergence"``), ``renorm_interval`` (1, or 0.5 for
+        ``"divergence"``), ``max_spread`` (12), ``d0`` (1e-8) of :func:`~stickslip.lyapunov`,
+        and the integrator options ``rtol``, ``atol``,
         ``max_step``, ``max_steps``, ``event_scan``, ``stiffness_interval``, ``method``
         (:data:`METHODS`) and ``friction`` (``"tanh"`` or ``"switch"``) of
         :func:`~stickslip.simulate`.
@@ -362,7 +415,6 @@ def run_plan(
 
     n = plan.grid.n
     results = _Results(plan)
-    names = plan.result_names()
     store = None
     if out is not None:
         store = Store.open(
@@ -376,6 +428,35 @@ def run_plan(
         size = store.chunk_size
     else:
         size = DEFAULT_CHUNK_SIZE if chunk_size is None else chunk_size
+    try:
+        done = _run_chunks(
+            plan, store, size, results, backend, workers, client, scheduler, progress, out
+        )
+    finally:
+        if store is not None:
+            store.close()
+    if not results.filled.all():
+        raise RuntimeError("internal error: sweep finished with points missing")
+    ds = to_dataset(plan, results.arrays)
+    ds.attrs["chunks_skipped"] = len(done)
+    return ds
+
+
+def _run_chunks(
+    plan: SweepPlan,
+    store: Store | None,
+    size: int,
+    results: _Results,
+    backend: str,
+    workers: int | None,
+    client: Any,
+    scheduler: str | None,
+    progress: bool,
+    out: object,
+) -> list[int]:
+    """Reads the chunks already in ``store``, runs the others; returns the indices read."""
+    n = plan.grid.n
+    names = plan.result_names()
     n_chunks = -(-n // size)
     done = store.done() if store is not None else []
     for i in done:
@@ -411,11 +492,7 @@ def run_plan(
             )
     finally:
         bar.close()
-    if not results.filled.all():
-        raise RuntimeError("internal error: sweep finished with points missing")
-    ds = to_dataset(plan, results.arrays)
-    ds.attrs["chunks_skipped"] = len(done)
-    return ds
+    return done
 
 
 def to_dataset(plan: SweepPlan, arrays: dict[str, npt.NDArray[Any]]) -> xr.Dataset:
@@ -442,6 +519,8 @@ def to_dataset(plan: SweepPlan, arrays: dict[str, npt.NDArray[Any]]) -> xr.Datas
         coords["state"] = ("state", list(STATE_NAMES))
     if "stick_fraction" in arrays:
         coords["oscillator"] = ("oscillator", [1, 2])
+    if "lyapunov" in arrays:
+        coords["exponent"] = ("exponent", np.arange(1, plan.n_exponents + 1))
     if "trajectory" in arrays:
         coords["sample_time"] = ("sample", plan.sample_times())
     ds = xr.Dataset(data, coords=coords)
@@ -464,6 +543,8 @@ def to_dataset(plan: SweepPlan, arrays: dict[str, npt.NDArray[Any]]) -> xr.Datas
         attractor_labels=json.dumps(list(plan.attractor_labels)),
         n_failed=int((arrays["status"] != 0).sum()),
     )
+    if "lyapunov" in plan.measures:
+        ds.attrs["lyapunov"] = json.dumps(plan.to_json()["lyapunov"])
     return ds
 
 

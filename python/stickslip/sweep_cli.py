@@ -13,15 +13,23 @@ and integrator options are the base), and the tables
     The product grid: ``key = [values]`` or ``key = {start, stop, num}`` (``log = true`` for
     logarithmic spacing). Or ``[[points]]`` tables for an explicit list (same keys each).
 ``[run]``
-    ``t_end`` or ``t_span``, ``rtol``, ``atol``, ``max_step``, ``max_steps``.
+    ``t_end`` or ``t_span``, ``rtol``, ``atol``, ``max_step``, ``max_steps``, ``method``,
+    ``friction``.
 ``[measures]``
     ``names`` (see :data:`stickslip.sweep.MEASURES`), ``transient``, ``variable``, ``section =
     {quantity, level, direction}``, ``max_crossings``, ``n_samples``, ``stick_threshold``,
-    ``attractor_tol``.
+    ``attractor_tol``; for ``lyapunov``: ``n_exponents``, ``lyapunov_method``,
+    ``renorm_interval``, ``max_spread``, ``d0``.
 ``[sweep]``
     ``chunk_size``, ``workers``.
 
 Unknown tables and keys are errors; every error names the file and key path.
+
+With the ``attractor`` measure, the final states are matched against the stable fixed points at
+every value of the swept parameters (as :func:`stickslip.diagrams.basins` does). After the run
+the command writes the figures that show what was swept (:func:`stickslip.diagrams.
+sweep_displays`: orbit diagram, resonance curve or exponents over one key; basins or Lyapunov map
+over two) as PNG files into the output folder, unless ``--no-plot``.
 """
 
 from __future__ import annotations
@@ -47,7 +55,7 @@ _TABLES: dict[str, tuple[str, ...] | None] = {
     "initial": None,
     "grid": None,
     "points": None,
-    "run": ("t_end", "t_span", "rtol", "atol", "max_step", "max_steps"),
+    "run": ("t_end", "t_span", "rtol", "atol", "max_step", "max_steps", "method", "friction"),
     "measures": (
         "names",
         "transient",
@@ -57,6 +65,11 @@ _TABLES: dict[str, tuple[str, ...] | None] = {
         "n_samples",
         "stick_threshold",
         "attractor_tol",
+        "n_exponents",
+        "lyapunov_method",
+        "renorm_interval",
+        "max_spread",
+        "d0",
     ),
     "sweep": ("chunk_size", "workers"),
 }
@@ -154,6 +167,9 @@ def load_sweep_file(path: str | Path) -> SweepFile:
     y0 = np.array(base["y0"], dtype=float)
     from .solution import STATE_NAMES
 
+    if "attractor" in names and isinstance(grid, Mapping):
+        measures["fixed_points"] = _grid_fixed_points(label, params, grid)
+
     for key, value in data.get("initial", {}).items():
         if key not in STATE_NAMES:
             raise SceneError(label, "unknown state name", f"[initial].{key}")
@@ -169,6 +185,16 @@ def load_sweep_file(path: str | Path) -> SweepFile:
         **data.get("sweep", {}),
     }
     return SweepFile(path, description, kwargs)
+
+
+def _grid_fixed_points(label: str, params: Any, grid: Mapping[str, Any]) -> Any:
+    from .diagrams import grid_fixed_points
+
+    try:
+        return grid_fixed_points(params, list(grid.items()))
+    except (InputError, TypeError, ValueError) as exc:
+        msg = f"cannot find the fixed points over the grid: {exc}"
+        raise SceneError(label, msg, "[grid]") from None
 
 
 def _base(label: str, path: Path, data: dict[str, Any]) -> dict[str, Any]:
@@ -222,6 +248,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--workers", type=int, help="threads (local) or worker processes (dask)")
     p.add_argument("--chunk-size", type=int, help="points per chunk (default: the file's)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-plot", action="store_true", help="write no figure")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -262,4 +289,37 @@ def run(args: argparse.Namespace) -> int:
         f"{ds.attrs['chunks_skipped']} chunks were already done"
     )
     print(f"    {out}/  (stickslip.load_sweep('{out}'))")
+    if not args.no_plot:
+        write_figures(ds, out, spec.description)
     return 0
+
+
+def write_figures(ds: Any, out: Path, title: str) -> list[Path]:
+    """Writes the figures of :func:`stickslip.diagrams.sweep_displays` as ``out/<name>.png``
+    and prints their paths (or that there is none); returns the paths."""
+    from .diagrams import sweep_displays
+
+    displays = sweep_displays(ds)
+    if not displays:
+        print("    no figure for these measures over these axes (--no-plot to silence this)")
+        return []
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    for name, display in displays:
+        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+        try:
+            display.plot(ax=ax)
+            ax.set_title(title, fontsize="medium")
+            path = out / f"{name}.png"
+            fig.savefig(path, dpi=120)
+        except OSError as exc:
+            raise InputError(f"cannot write the figure '{out / name}.png': {exc}") from None
+        finally:
+            plt.close(fig)
+        print(f"    {path}")
+        paths.append(path)
+    return paths

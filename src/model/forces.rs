@@ -11,8 +11,8 @@
 use super::params::Params;
 use super::real::Real;
 use super::state::{
-    DX1, DX1_DOT, DX2, DX2_DOT, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1, X1_DOT, X2,
-    X2_DOT,
+    DX1, DX1_DOT, DX2, DX2_DOT, N_DOF, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1,
+    X1_DOT, X2, X2_DOT,
 };
 
 /// All force and geometry terms of Eq. (1)-(5) at one state, in SI units.
@@ -348,6 +348,32 @@ pub fn normal_forces(p: &Params, y: &[f64]) -> [f64; 2] {
         p.M1 * p.g + p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]) + q1y,
         p.M2 * p.g + p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]) + q2y,
     ]
+}
+
+/// The normal forces `[N1, N2]` (the same values as [`normal_forces`]) and their time
+/// derivatives along the flow, given `f = dy/dt` at `y`:
+/// `dN_i/dt = (k_iy l_ix) theta_i' + (c_iy l_ix) theta_i'' + (k_pi dx_i' + c_pi dx_i'') cos(phi_i)
+/// - (k_pi dx_i + c_pi dx_i') sin(phi_i) phi_i'`, from `N_i = M_i g + P_iy + Q_iy` of Eq. (2)
+/// with `P_iy` and `Q_iy` of Eq. (4). The integrator screens its steps for contact changes with
+/// these (see `crate::ode::System::switches_with_rates`).
+///
+/// # Panics
+///
+/// If `y` or `f` has fewer than 16 components.
+#[inline]
+pub fn normal_forces_with_rates(p: &Params, y: &[f64], f: &[f64]) -> ([f64; 2], [f64; 2]) {
+    let one = |m: f64, k: f64, c: f64, lx: f64, kp: f64, cp: f64, [th, dx, phi]: [usize; 3]| {
+        let (th_dot, dx_dot, phi_dot) = (y[th + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
+        let (sin, cos) = y[phi].sin_cos();
+        let t = tension(kp, cp, y[dx], dx_dot);
+        let n = m * p.g + p_y(k, c, lx, y[th], th_dot) + t * cos;
+        let t_dot = tension(kp, cp, dx_dot, f[dx + N_DOF]);
+        let rate = p_y(k, c, lx, th_dot, f[th + N_DOF]) + t_dot * cos - t * sin * phi_dot;
+        (n, rate)
+    };
+    let (n1, r1) = one(p.M1, p.k1y, p.c1y, p.l1x, p.kp1, p.cp1, [THETA1, DX1, PHI1]);
+    let (n2, r2) = one(p.M2, p.k2y, p.c2y, p.l2x, p.kp2, p.cp2, [THETA2, DX2, PHI2]);
+    ([n1, n2], [r1, r2])
 }
 
 /// Normal force `N_i` and non-friction horizontal force `H_i` (see [`Forces::block_forces`]) on

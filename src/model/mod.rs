@@ -14,7 +14,9 @@
 //! * [`observables`]: named derived quantities for output and analysis;
 //! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`];
 //! * [`switch_friction`], [`mode`]: [`SwitchFriction`], the model with exact (event-driven)
-//!   stick-slip friction instead of Eq. (3)'s `tanh`, and its discrete modes.
+//!   stick-slip friction instead of Eq. (3)'s `tanh`, and its discrete modes;
+//! * [`parts`], [`reduced`]: models restricted to the parts a scene declares ([`Parts`]), on a
+//!   reduced state ([`Layout`]), down to the classic one-degree-of-freedom oscillator.
 //!
 //! This module is pure Rust; the Python binding only converts and calls.
 
@@ -29,8 +31,12 @@ pub mod jacobian;
 pub mod mode;
 pub mod observables;
 pub mod params;
+pub mod parts;
 pub mod pose;
 pub mod real;
+pub mod reduced;
+pub mod reduced_run;
+pub mod reduced_switch;
 pub mod rhs;
 pub mod search;
 pub mod state;
@@ -40,7 +46,8 @@ pub mod switch_friction;
 pub use dual::Dual;
 pub use equilibrium::{refine, EquilibriumError, NewtonOptions, Stability};
 pub use forces::{
-    block_loads, kinetic_coefficient, kinetic_friction, normal_forces, BlockLoad, Forces,
+    block_loads, kinetic_coefficient, kinetic_friction, normal_forces, normal_forces_with_rates,
+    BlockLoad, Forces,
 };
 pub use jacobian::{jacobian, rhs_and_jacobian, static_jacobian};
 pub use mode::{transitions, BlockMode, Mode, Transition, BLOCK_MODE_NAMES};
@@ -48,8 +55,12 @@ pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
 pub use params::{
     param_doc, ParamDoc, ParamError, ParamKind, Params, N_PARAMS, PARAM_DOCS, PARAM_NAMES,
 };
+pub use parts::{Layout, Parts, PartsError, N_PARTS, PART_NAMES};
 pub use pose::{Pose, PoseKind};
 pub use real::Real;
+pub use reduced::{Reduced, ReducedError, ReducedModel};
+pub use reduced_run::{simulate_reduced, ReducedQuantity, ReducedRunError};
+pub use reduced_switch::ReducedSwitch;
 pub use rhs::{rhs, rhs_generic, rhs_given_blocks};
 pub use search::{find_equilibria, Equilibrium, SearchError, SearchOptions};
 pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};

@@ -79,7 +79,7 @@ impl Real for f64 {
 
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
+        sin_cos_f64(self)
     }
 
     #[inline(always)]
@@ -106,4 +106,30 @@ impl Real for f64 {
     fn powf(self, e: f64) -> Self {
         f64::powf(self, e)
     }
+}
+
+/// `(sin x, cos x)` in one call of glibc's `sincos`, which shares the argument reduction.
+///
+/// `f64::sin_cos` is two calls that LLVM fuses into one `sincos` only when both land in the same
+/// basic block after inlining, which changes with unrelated edits elsewhere in the crate: the
+/// right-hand side then loses about 10% (two trigonometric pairs per evaluation). glibc's
+/// `sincos` runs the algorithms of its `sin` and `cos`, so the values are those of the two
+/// calls (`tests/model_system.rs` checks this through the switching functions).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[inline(always)]
+fn sin_cos_f64(x: f64) -> (f64, f64) {
+    extern "C" {
+        fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
+    }
+    let (mut s, mut c) = (0.0, 0.0);
+    // SAFETY: glibc's sincos writes one f64 through each pointer, both valid and exclusive.
+    unsafe { sincos(x, &mut s, &mut c) };
+    (s, c)
+}
+
+/// `f64::sin_cos` where glibc's `sincos` is not known to be available.
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+#[inline(always)]
+fn sin_cos_f64(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }

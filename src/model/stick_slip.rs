@@ -7,7 +7,7 @@
 //! divides by the pendulum length) or a bob on its repelling body (`r_i -> 0`, where Eq. (5)
 //! diverges) ends the run with a message instead of NaNs.
 
-use super::forces::normal_forces;
+use super::forces::{normal_forces, normal_forces_with_rates};
 use super::jacobian::jacobian;
 use super::params::{ParamError, Params};
 use super::rhs::rhs;
@@ -65,6 +65,22 @@ impl System for StickSlip {
         out[..2].copy_from_slice(&normal_forces(&self.params, y));
     }
 
+    /// The normal forces with their time derivatives, so that the integrator can screen each
+    /// step for a contact change from its ends ([`normal_forces_with_rates`]).
+    fn switches_with_rates(
+        &self,
+        _t: f64,
+        y: &[f64],
+        f: &[f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        let (n, dn) = normal_forces_with_rates(&self.params, y, f);
+        values[..2].copy_from_slice(&n);
+        rates[..2].copy_from_slice(&dn);
+        true
+    }
+
     /// The exact Jacobian of Eq. (1) by dual numbers ([`crate::model::jacobian()`]), for the
     /// stiff method.
     fn jacobian(&self, _t: f64, y: &[f64], jac: &mut [f64]) -> bool {
@@ -116,6 +132,15 @@ pub fn admissible(p: &Params, y: &[f64]) -> Result<(), String> {
     ];
     for (i, kappa, x, phi, rho, depth) in bobs {
         if kappa == 0.0 {
+            continue;
+        }
+        // The bob hangs at distance rho from its pivot (x, 0) and the body sits at (0, -depth),
+        // so r >= |D - rho| with D = |(x, depth)| (triangle inequality): far from the body
+        // (every step of most runs) that settles it without the sine and cosine of phi, and in
+        // squares without a square root. The factor 2 keeps the bound's own rounding from
+        // deciding a case at the threshold.
+        let (d2, gap) = (x * x + depth * depth, 2.0 * SINGULAR_FRACTION * depth);
+        if d2 > (rho + gap) * (rho + gap) || (rho > gap && d2 < (rho - gap) * (rho - gap)) {
             continue;
         }
         let (sin, cos) = phi.sin_cos();

@@ -71,7 +71,7 @@ impl Stepper for Dopri5 {
     ) -> f64 {
         rk_step(sys, &DOPRI5, t, y, h, &mut self.work);
         stats.n_rhs += (N_STAGES - 1) as u64;
-        error_norm(&DOPRI5, h, y, &self.work, tol)
+        error_norm(&DOPRI5, h, y, &mut self.work, tol)
     }
 
     #[inline]
@@ -91,6 +91,11 @@ impl Stepper for Dopri5 {
     #[inline]
     fn y_new(&self) -> &[f64] {
         &self.work.y_new
+    }
+
+    #[inline]
+    fn f_new(&self) -> Option<&[f64]> {
+        Some(&self.work.k[N_STAGES - 1])
     }
 
     #[inline]

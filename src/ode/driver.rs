@@ -97,6 +97,13 @@ pub(super) struct Run<'a, S: System + ?Sized> {
     pub(super) sw_scan: Scanner,
     pub(super) g_prev: Vec<f64>,
     pub(super) sw_prev: Vec<f64>,
+    /// Time derivatives of the switching functions at the current point, valid when
+    /// `sw_rates` (see `screen.rs`).
+    pub(super) sw_rate_prev: Vec<f64>,
+    pub(super) sw_rates: bool,
+    /// Switching-function values and rates at the end of the step being finished.
+    pub(super) sw_new: Vec<f64>,
+    pub(super) sw_rate_new: Vec<f64>,
     pub(super) y_tmp: Vec<f64>,
     pub(super) y_tmp2: Vec<f64>,
     pub(super) next_time: usize,
@@ -137,6 +144,10 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             sw_scan: Scanner::new(n, n_sw),
             g_prev: vec![0.0; events.len()],
             sw_prev: vec![0.0; n_sw],
+            sw_rate_prev: vec![0.0; n_sw],
+            sw_rates: false,
+            sw_new: vec![0.0; n_sw],
+            sw_rate_new: vec![0.0; n_sw],
             y_tmp: vec![0.0; n],
             y_tmp2: vec![0.0; n],
             next_time: 0,
@@ -193,7 +204,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             }
         };
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
-        sys.switches(self.t, &self.y, &mut self.sw_prev);
+        self.switches_here(m.f0());
         Ok(h)
     }
 
@@ -265,10 +276,10 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
                 let opened = self.spans.observe(self.t, self.t + h, h_lambda > limit);
                 go_stiff = opened && switch_on_stiff;
             }
-            m.build_segment(self.t, &self.y, h, true);
+            // The interpolant is built by `finish_step` only if something needs it.
             let t_step_end = if last { self.t_end } else { self.t + h };
             let (t_before, n_out) = (self.t, (self.t_out.len(), self.y_out.len()));
-            match self.finish_step(m, t_step_end) {
+            match self.finish_step(m, h, t_step_end) {
                 StepEnd::Terminal(index) => {
                     return Phase::Done(Ok(Status::TerminalEvent(index)));
                 }
@@ -308,6 +319,22 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
                 return Phase::Stiff { h };
             }
         }
+    }
+
+    /// The switching functions (and, where the system gives them, their rates) at the current
+    /// point, whose derivative is `f`.
+    pub(super) fn switches_here(&mut self, f: &[f64]) {
+        if self.sw_prev.is_empty() {
+            return;
+        }
+        let rates = self.sys.switches_with_rates(
+            self.t,
+            &self.y,
+            f,
+            &mut self.sw_prev,
+            &mut self.sw_rate_prev,
+        );
+        self.sw_rates = rates && self.opts.switch_screen;
     }
 
     fn into_solution(mut self) -> Solution {

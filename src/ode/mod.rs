@@ -21,6 +21,7 @@ pub mod options;
 mod phases;
 pub mod rodas;
 pub mod root;
+mod screen;
 pub mod solution;
 pub mod stats;
 pub mod step;

@@ -47,6 +47,11 @@ pub struct Options {
     /// sampled, so that two crossings inside one step are both seen. Default `4`, at most
     /// [`MAX_EVENT_SCAN`].
     pub event_scan: usize,
+    /// Screen each step for switching-surface crossings with the cubic Hermite interpolant of
+    /// the switching functions, where the system gives their rates, and sample inside the step
+    /// only when that cubic comes near zero (`screen.rs`). Default `true`; `false` samples every
+    /// step, which the tests use as the reference.
+    pub switch_screen: bool,
 }
 
 /// Largest `event_scan`. Each sub-interval costs one dense-output evaluation of every event and
@@ -72,6 +77,7 @@ impl Default for Options {
             stiffness_interval: 1000,
             stop_on_stiffness: false,
             event_scan: 4,
+            switch_screen: true,
         }
     }
 }

@@ -17,6 +17,8 @@ pub struct StepWork {
     pub y_stage: Vec<f64>,
     /// The propagated (order-5) solution at `t + h`.
     pub y_new: Vec<f64>,
+    /// The error estimate `sum_j e_j k_j` of the last step (before scaling by `h`).
+    pub err: Vec<f64>,
 }
 
 impl StepWork {
@@ -26,6 +28,7 @@ impl StepWork {
             k: std::array::from_fn(|_| vec![0.0; n]),
             y_stage: vec![0.0; n],
             y_new: vec![0.0; n],
+            err: vec![0.0; n],
         }
     }
 }
@@ -42,7 +45,9 @@ pub fn rk_step<S: System + ?Sized>(
     h: f64,
     work: &mut StepWork,
 ) {
-    let StepWork { k, y_stage, y_new } = work;
+    let StepWork {
+        k, y_stage, y_new, ..
+    } = work;
     for s in 1..N_STAGES - 1 {
         stage_state(&tab.a[s], y, h, k, s, y_stage);
         sys.rhs(t + tab.c[s] * h, y_stage, &mut k[s]);
@@ -55,26 +60,70 @@ pub fn rk_step<S: System + ?Sized>(
 /// `out = y + h * (sum_{j < s} a_j k_j)`, skipping zero coefficients.
 ///
 /// The order of the floating-point operations is that of `dopri5.f` (sum the weighted stages
-/// first, then scale by `h`; the single-term second stage as `(h a_21) k_1`), so that the
-/// accept/reject decisions, which in stability-limited runs sit at the edge of `err = 1`, are
-/// taken exactly as by the reference code and step counts can be compared with it.
+/// first, left to right, then scale by `h`; the single-term second stage as `(h a_21) k_1`), so
+/// that the accept/reject decisions, which in stability-limited runs sit at the edge of
+/// `err = 1`, are taken exactly as by the reference code and step counts can be compared with
+/// it.
 #[inline]
 fn stage_state(a: &[f64; N_STAGES], y: &[f64], h: f64, k: &[Vec<f64>], s: usize, out: &mut [f64]) {
+    let n = y.len();
+    let out = &mut out[..n];
     if s == 1 {
         let ha = h * a[0];
-        for ((o, yi), k0) in out.iter_mut().zip(y).zip(&k[0]) {
+        for ((o, yi), k0) in out.iter_mut().zip(y).zip(&k[0][..n]) {
             *o = yi + ha * k0;
         }
         return;
     }
-    for (i, (o, yi)) in out.iter_mut().zip(y).enumerate() {
-        let mut acc = 0.0;
-        for (aj, kj) in a.iter().zip(k).take(s) {
-            if *aj != 0.0 {
-                acc += aj * kj[i];
-            }
+    weighted_sum(&a[..s], k, out);
+    for (o, yi) in out.iter_mut().zip(y) {
+        *o = yi + h * *o;
+    }
+}
+
+/// `out = sum_j w_j k_j` over the non-zero weights, added left to right in `j` (zero if every
+/// weight is zero).
+///
+/// The non-zero terms are gathered first and summed by [`sum_of`] for their number, a constant
+/// there: one pass over the components with every term's load, multiply and add in registers,
+/// no branch and no bounds check inside, which the compiler unrolls and vectorises.
+#[inline]
+fn weighted_sum(w: &[f64], k: &[Vec<f64>], out: &mut [f64]) {
+    let n = out.len();
+    let mut ws = [0.0; N_STAGES];
+    let mut ks: [&[f64]; N_STAGES] = [&[]; N_STAGES];
+    let mut m = 0;
+    for (wj, kj) in w.iter().zip(k) {
+        if *wj != 0.0 {
+            ws[m] = *wj;
+            ks[m] = &kj[..n];
+            m += 1;
         }
-        *o = yi + h * acc;
+    }
+    match m {
+        0 => out.fill(0.0),
+        1 => sum_of::<1>(&ws, &ks, out),
+        2 => sum_of::<2>(&ws, &ks, out),
+        3 => sum_of::<3>(&ws, &ks, out),
+        4 => sum_of::<4>(&ws, &ks, out),
+        5 => sum_of::<5>(&ws, &ks, out),
+        6 => sum_of::<6>(&ws, &ks, out),
+        _ => sum_of::<7>(&ws, &ks, out),
+    }
+}
+
+/// `out[i] = w_0 k_0[i] + w_1 k_1[i] + ... + w_{M-1} k_{M-1}[i]`, left to right; every `k_j`
+/// has the length of `out`.
+#[inline(always)]
+fn sum_of<const M: usize>(w: &[f64; N_STAGES], k: &[&[f64]; N_STAGES], out: &mut [f64]) {
+    let n = out.len();
+    let k: [&[f64]; M] = std::array::from_fn(|j| &k[j][..n]);
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut acc = w[0] * k[0][i];
+        for j in 1..M {
+            acc += w[j] * k[j][i];
+        }
+        *o = acc;
     }
 }
 
@@ -106,22 +155,23 @@ impl Tolerances {
 
 /// Hairer's error norm of the step: the RMS over components of
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
-/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)).
-pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &StepWork, tol: &Tolerances) -> f64 {
+/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives `sum_j e_j k_j`.
+pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
+    let StepWork { k, y_new, err, .. } = work;
+    weighted_sum(&tab.e, k, &mut err[..n]);
+    let (y_new, rtol, atol) = (&y_new[..n], &tol.rtol[..n], &tol.atol[..n]);
     let mut sum = 0.0;
+    // A component that overflowed would pass the test (err_i / inf = 0): not finite.
+    let mut overflow = false;
     for i in 0..n {
-        let mut e = 0.0;
-        for (j, kj) in work.k.iter().enumerate() {
-            e += tab.e[j] * kj[i];
-        }
-        let sk = tol.atol[i] + tol.rtol[i] * y[i].abs().max(work.y_new[i].abs());
-        // A component that overflowed would pass the test (err_i / inf = 0): not finite.
-        if work.y_new[i].is_infinite() {
-            return f64::INFINITY;
-        }
-        let r = h * e / sk;
+        let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
+        let r = h * err[i] / sk;
         sum += r * r;
+        overflow |= y_new[i].is_infinite();
+    }
+    if overflow {
+        return f64::INFINITY;
     }
     (sum / n as f64).sqrt()
 }

@@ -12,6 +12,7 @@
 use super::driver::{Run, StepEnd};
 use super::events::{Direction, Surfaces, Switches};
 use super::interpolant::Interpolant;
+use super::screen::hermite_clear;
 use super::solution::Output;
 use super::stepper::Stepper;
 use super::system::System;
@@ -101,14 +102,33 @@ impl<S: System + ?Sized> Run<'_, S> {
         }
     }
 
-    /// After an accepted step (whose interpolant `m` has built): switches, events, output, dense
-    /// output, and the advance of `(t, y)` to the step end, the restart point or the terminal
-    /// event.
-    pub(super) fn finish_step<M: Stepper>(&mut self, m: &mut M, t_step_end: f64) -> StepEnd {
-        let (sys, h) = (self.sys, m.segment().h());
-        if !m.segment_complete() && (self.dense.is_some() || self.output_time_inside(t_step_end)) {
-            m.complete_segment(sys, &self.y, &mut self.stats);
+    /// After an accepted step of size `h`: switches, events, output, dense output, and the
+    /// advance of `(t, y)` to the step end, the restart point or the terminal event.
+    ///
+    /// The step's interpolant is built here only when something needs a value inside the step
+    /// (dense output, an output time, a crossing to scan for or locate): a run with output at
+    /// the steps, no events and switching functions cleared by the screen builds none.
+    pub(super) fn finish_step<M: Stepper>(
+        &mut self,
+        m: &mut M,
+        h: f64,
+        t_step_end: f64,
+    ) -> StepEnd {
+        let sys = self.sys;
+        let mut built = false;
+        let ensure = |m: &mut M, built: &mut bool, t: f64, y: &[f64]| {
+            if !*built {
+                m.build_segment(t, y, h, true);
+                *built = true;
+            }
+        };
+        if self.dense.is_some() || self.output_time_inside(t_step_end) {
+            ensure(m, &mut built, self.t, &self.y);
+            if !m.segment_complete() {
+                m.complete_segment(sys, &self.y, &mut self.stats);
+            }
         }
+        let (screened, end_rates) = self.screen_switches(m, h, t_step_end);
         let theta_tol = EVENT_THETA_TOL + 4.0 * self.opts.uround * self.t.abs() / h.abs();
         let n_scan = self.opts.event_scan;
         let (theta_end, restart, terminal) = loop {
@@ -118,7 +138,8 @@ impl<S: System + ?Sized> Run<'_, S> {
             // system must hear of every crossing.
             let mut theta_end = 1.0;
             let mut crossed = false;
-            if !self.sw_prev.is_empty() {
+            if !self.sw_prev.is_empty() && !screened {
+                ensure(m, &mut built, self.t, &self.y);
                 let found = self.sw_scan.scan(
                     &Switches(sys),
                     m.segment(),
@@ -140,6 +161,7 @@ impl<S: System + ?Sized> Run<'_, S> {
             if self.events.is_empty() {
                 break (theta_end, crossed, None);
             }
+            ensure(m, &mut built, self.t, &self.y);
             let y_max = (theta_end == 1.0).then_some(m.y_new());
             let found = self.ev_scan.scan(
                 self.events,
@@ -185,7 +207,15 @@ impl<S: System + ?Sized> Run<'_, S> {
             self.t = t_step_end;
             self.y.copy_from_slice(m.y_new());
             m.advance();
-            self.sw_prev.copy_from_slice(self.sw_scan.end_values());
+            // With rates at the end, the values computed with them are the scan's end values
+            // too (the same function at the same exact `y_new`).
+            if end_rates {
+                std::mem::swap(&mut self.sw_prev, &mut self.sw_new);
+                std::mem::swap(&mut self.sw_rate_prev, &mut self.sw_rate_new);
+            } else {
+                self.sw_prev.copy_from_slice(self.sw_scan.end_values());
+            }
+            self.sw_rates = end_rates;
             self.g_prev.copy_from_slice(self.ev_scan.end_values());
         } else {
             self.t = t_stop;
@@ -213,9 +243,41 @@ impl<S: System + ?Sized> Run<'_, S> {
         m.restart();
         self.stats.n_rhs += 1;
         self.stats.n_switches += 1;
-        sys.switches(self.t, &self.y, &mut self.sw_prev);
+        self.switches_here(m.f0());
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
         StepEnd::Restart
+    }
+
+    /// The switching functions and their rates at the end of the accepted step (into `sw_new`,
+    /// `sw_rate_new`), and whether every function is clear of its surface on the step by the
+    /// Hermite screen of `screen.rs`. Returns `(clear, rates_at_end)`; both are `false` when
+    /// the system gives no rates, the method has no `f` at the step end, or the screen is off.
+    fn screen_switches<M: Stepper>(&mut self, m: &M, h: f64, t_step_end: f64) -> (bool, bool) {
+        if !self.sw_rates {
+            return (false, false);
+        }
+        let Some(f_new) = m.f_new() else {
+            return (false, false);
+        };
+        let rates = self.sys.switches_with_rates(
+            t_step_end,
+            m.y_new(),
+            f_new,
+            &mut self.sw_new,
+            &mut self.sw_rate_new,
+        );
+        if !rates {
+            return (false, false);
+        }
+        let clear = (0..self.sw_prev.len()).all(|i| {
+            hermite_clear(
+                self.sw_prev[i],
+                self.sw_new[i],
+                h * self.sw_rate_prev[i],
+                h * self.sw_rate_new[i],
+            )
+        });
+        (clear, true)
     }
 
     /// Appends the system's mode to the log if it differs from the last entry.

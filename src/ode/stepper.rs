@@ -75,6 +75,13 @@ pub(crate) trait Stepper {
     /// The solution at `t + h` of the last attempt.
     fn y_new(&self) -> &[f64];
 
+    /// `f(t + h, y_new)` of the accepted step, where the method has it before the next step
+    /// (the FSAL stage of DOPRI5 and DOP853); `None` otherwise (RODAS evaluates it at the start
+    /// of its next step). Lets the driver screen the step for switching-surface crossings.
+    fn f_new(&self) -> Option<&[f64]> {
+        None
+    }
+
     /// Builds the interpolant of the last attempt from `(t, y)` without further evaluations;
     /// `accepted` says whether [`Stepper::accept`] has run for it.
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, accepted: bool);

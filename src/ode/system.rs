@@ -25,6 +25,25 @@ pub trait System {
     /// Writes the switching-function values at `(t, y)` into `out` (length [`System::n_switches`]).
     fn switches(&self, _t: f64, _y: &[f64], _out: &mut [f64]) {}
 
+    /// Writes the switching-function values at `(t, y)` into `values` and their time derivatives
+    /// along the flow (`dg/dt = grad g . f`, with `f = f(t, y)` given) into `rates`, and returns
+    /// `true`; or returns `false` (the default, after writing the values) when the system does
+    /// not provide rates. With rates the driver screens each step with the cubic Hermite
+    /// interpolant of every switching function (`screen.rs`) and samples the functions inside
+    /// the step only when that cubic comes near zero: most steps of a run then cost no
+    /// evaluation of the switching functions inside the step.
+    fn switches_with_rates(
+        &self,
+        t: f64,
+        y: &[f64],
+        _f: &[f64],
+        values: &mut [f64],
+        _rates: &mut [f64],
+    ) -> bool {
+        self.switches(t, y, values);
+        false
+    }
+
     /// Called once before the first evaluation: a hybrid system chooses its initial discrete
     /// mode from `(t, y)` here (and may project `y` onto that mode's constraint). Default: nothing.
     ///
@@ -81,6 +100,16 @@ impl<S: System + ?Sized> System for &S {
     }
     fn switches(&self, t: f64, y: &[f64], out: &mut [f64]) {
         (**self).switches(t, y, out)
+    }
+    fn switches_with_rates(
+        &self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        (**self).switches_with_rates(t, y, f, values, rates)
     }
     fn start(&self, t: f64, y: &mut [f64]) {
         (**self).start(t, y)

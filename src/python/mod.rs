@@ -5,6 +5,7 @@ mod analysis;
 mod dense;
 mod equilibrium;
 mod error;
+mod reduced;
 mod solve;
 mod sweep;
 mod watch;
@@ -20,6 +21,10 @@ mod _core {
     use super::dense::DenseSolution;
     #[pymodule_export]
     use super::equilibrium::{fixed_point_near_py, fixed_points_py, jacobian_py};
+    #[pymodule_export]
+    use super::reduced::{
+        reduced_quantity_py, reduced_rhs_py, reduced_state_names_py, solve_reduced_py, time_rhs_py,
+    };
     #[pymodule_export]
     use super::solve::{quantity_py, rhs_py, solve_py, validate_params_py};
     #[pymodule_export]
@@ -48,6 +53,7 @@ mod _core {
             .collect();
         m.add("PARAM_DOCS", docs)?;
         m.add("STATE_NAMES", STATE_NAMES.to_vec())?;
+        m.add("PART_NAMES", crate::model::PART_NAMES.to_vec())?;
         let names: Vec<&str> = OBSERVABLES.iter().map(|o: &Observable| o.name()).collect();
         let units: Vec<&str> = OBSERVABLES.iter().map(|o| o.unit()).collect();
         m.add("OBSERVABLE_NAMES", names)?;

@@ -276,7 +276,7 @@ fn failure_name(kind: &FailureKind) -> &'static str {
     }
 }
 
-fn solution_dict(
+pub(super) fn solution_dict(
     py: Python<'_>,
     sol: Solution,
     friction: Friction,

@@ -15,7 +15,8 @@ use crate::model::N_STATES;
 use crate::ode::{Method, Options};
 use crate::simulate::Friction;
 use crate::sweep::{
-    run, Attractors, MeasureSpec, PointStatus, Points, Section, SweepResult, SweepSpec,
+    run, Attractors, LyapunovEstimator, LyapunovMeasure, MeasureSpec, PointStatus, Points, Section,
+    SweepResult, SweepSpec,
 };
 
 /// `(code, name)` of every per-point status.
@@ -45,8 +46,8 @@ fn table(a: &PyReadonlyArray2<'_, f64>, what: &str) -> Result<(usize, Vec<f64>),
     rtol, atol, max_step=f64::INFINITY, first_step=None, max_steps=100_000,
     stiffness_interval=1000, event_scan=4, final_state=true, trajectory=false,
     attractor_states=None, attractor_ids=Vec::new(), attractor_tol=1e-2, poincare=None,
-    extrema=None, stick_threshold=None, transient, n_samples=1000, method="dopri5",
-    friction="tanh", threads=None
+    extrema=None, stick_threshold=None, lyapunov=None, transient, n_samples=1000,
+    method="dopri5", friction="tanh", threads=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_chunk_py<'py>(
@@ -73,6 +74,7 @@ pub fn sweep_chunk_py<'py>(
     poincare: Option<(String, f64, i32, String, usize)>,
     extrema: Option<String>,
     stick_threshold: Option<f64>,
+    lyapunov: Option<(String, usize, f64, f64, f64)>,
     transient: f64,
     n_samples: usize,
     method: &str,
@@ -120,6 +122,29 @@ pub fn sweep_chunk_py<'py>(
     let friction = Friction::from_name(friction).ok_or_else(|| {
         BindingError::Option("friction", format!("friction: unknown law '{friction}'"))
     })?;
+    let lyapunov = match lyapunov {
+        None => None,
+        Some((estimator, n_exponents, renorm_interval, max_spread, d0)) => {
+            let estimator = match estimator.as_str() {
+                "variational" => LyapunovEstimator::Variational { max_spread },
+                "divergence" => LyapunovEstimator::Divergence { d0 },
+                other => {
+                    return Err(BindingError::Option(
+                        "lyapunov_method",
+                        format!(
+                            "lyapunov_method must be 'variational' or 'divergence', got '{other}'"
+                        ),
+                    )
+                    .into())
+                }
+            };
+            Some(LyapunovMeasure {
+                n_exponents,
+                renorm_interval,
+                estimator,
+            })
+        }
+    };
     let spec = SweepSpec {
         friction,
         t_span,
@@ -148,6 +173,7 @@ pub fn sweep_chunk_py<'py>(
             }),
             extrema,
             stick_threshold,
+            lyapunov,
             transient,
             n_samples,
         },
@@ -198,6 +224,10 @@ fn result_dict<'py>(
     if m.stick_threshold.is_some() {
         let a = r.stick_fraction.into_pyarray(py).reshape([n, 2])?;
         d.set_item("stick_fraction", a)?;
+    }
+    if m.lyapunov.is_some() {
+        let a = r.lyapunov.into_pyarray(py).reshape([n, m.n_exponents()])?;
+        d.set_item("lyapunov", a)?;
     }
     Ok(d)
 }

@@ -1,5 +1,7 @@
 //! One point of a sweep: validate its parameters, run [`crate::simulate::simulate`] with the
-//! plan's output times and events, and reduce the run to the plan's measures.
+//! plan's output times and events, and reduce the run to the plan's measures; for the Lyapunov
+//! measure, run the variational equations (or a pair of trajectories) as well
+//! ([`crate::analysis::model_lyapunov`], [`crate::analysis::model_divergence`]).
 //!
 //! Nothing here is shared between points except read-only inputs, so a point's numbers are the
 //! same whichever thread runs it and whatever runs beside it.
@@ -7,10 +9,13 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::attractor;
-use super::measures::MeasurePlan;
+use super::measures::{LyapunovEstimator, LyapunovMeasure, MeasurePlan};
 use super::points::Points;
 use super::result::PointResult;
 use super::status::PointStatus;
+use crate::analysis::{
+    model_divergence, model_lyapunov, AnalysisError, DivergenceOptions, LyapunovOptions,
+};
 use crate::model::{Observable, Params, N_STATES};
 use crate::ode::{Options, Solution};
 use crate::simulate::{simulate, Friction};
@@ -37,12 +42,50 @@ pub fn evaluate(
         let msg = format!("y0[{j}] must be finite, got {}", y0[j]);
         return PointResult::blank(plan, PointStatus::Invalid, msg, t0);
     }
+    let mut r = if plan.spec.needs_run() {
+        run_measures(&p, &y0, plan, friction, opts, cancel)
+    } else {
+        PointResult::blank(plan, PointStatus::Ok, String::new(), plan.t_span.1)
+    };
+    if let (PointStatus::Ok, Some(l)) = (r.status, &plan.spec.lyapunov) {
+        let n_rhs = r.n_rhs;
+        match lyapunov(&p, &y0, plan, friction, opts, l, cancel) {
+            Ok((mut exponents, n)) => {
+                // Largest first: the QR order converges to it, but a finite run can leave
+                // near-equal exponents swapped (as `stickslip.lyapunov` sorts them too).
+                exponents.sort_by(|a, b| b.total_cmp(a));
+                r.lyapunov = exponents;
+                r.n_rhs += n;
+            }
+            Err(e) => {
+                let (status, t) = match &e {
+                    AnalysisError::Integration(f) => (PointStatus::from_failure(&f.kind), f.t),
+                    _ => (PointStatus::Invalid, t0),
+                };
+                r = PointResult::blank(plan, status, e.to_string(), t);
+                r.n_rhs = n_rhs;
+            }
+        }
+    }
+    r
+}
+
+/// The plain run of a point and its measures (all but the Lyapunov exponents).
+fn run_measures(
+    p: &Params,
+    y0: &[f64; N_STATES],
+    plan: &MeasurePlan,
+    friction: Friction,
+    opts: &Options,
+    cancel: &AtomicBool,
+) -> PointResult {
+    let t0 = plan.t_span.0;
     let mut interrupt = || cancel.load(Ordering::Relaxed);
     let run = simulate(
-        &p,
+        p,
         friction,
         plan.t_span,
-        &y0,
+        y0,
         opts,
         &plan.output,
         &plan.events,
@@ -62,8 +105,50 @@ pub fn evaluate(
                 r.n_rhs = sol.stats.n_rhs;
                 r
             }
-            Ok(_) => measure(&p, plan, &sol),
+            Ok(_) => measure(p, plan, &sol),
         },
+    }
+}
+
+/// The Lyapunov exponents of a point and the right-hand-side evaluations they took. The
+/// measurement starts at the sweep's transient; the integrator options (method included) are the
+/// sweep's, and `max_steps` bounds the whole run.
+fn lyapunov(
+    p: &Params,
+    y0: &[f64; N_STATES],
+    plan: &MeasurePlan,
+    friction: Friction,
+    opts: &Options,
+    l: &LyapunovMeasure,
+    cancel: &AtomicBool,
+) -> Result<(Vec<f64>, u64), AnalysisError> {
+    let transient = plan.spec.transient - plan.t_span.0;
+    let mut interrupt = || cancel.load(Ordering::Relaxed);
+    match l.estimator {
+        LyapunovEstimator::Variational { max_spread } => {
+            let o = LyapunovOptions {
+                n_exponents: l.n_exponents,
+                transient,
+                renorm_interval: l.renorm_interval,
+                max_spread,
+                history_points: 0,
+                trace: false,
+                ode: opts.clone(),
+            };
+            let r = model_lyapunov(p, friction, plan.t_span, y0, &o, &mut interrupt)?;
+            Ok((r.exponents, r.stats.n_rhs))
+        }
+        LyapunovEstimator::Divergence { d0 } => {
+            let o = DivergenceOptions {
+                d0,
+                renorm_interval: l.renorm_interval,
+                transient,
+                history_points: 0,
+                ode: opts.clone(),
+            };
+            let r = model_divergence(p, friction, plan.t_span, y0, &o, &mut interrupt)?;
+            Ok((vec![r.exponent], r.stats.n_rhs))
+        }
     }
 }
 

@@ -12,7 +12,11 @@
 //! * extrema: minimum and maximum of a variable after the transient, from the uniform sample and,
 //!   for a position, exactly at the zeros of its velocity (events);
 //! * stick fraction: the fraction of the uniform sample with `|v_rel_i|` below a threshold (and
-//!   the block in contact, `N_i > 0`, as `stickslip.plots.stick_mask`).
+//!   the block in contact, `N_i > 0`, as `stickslip.plots.stick_mask`);
+//! * Lyapunov exponents: the `k` largest by Benettin's method, or the largest from two
+//!   trajectories ([`crate::analysis`]), measured after the transient. This one is a second,
+//!   separate integration of the point (the tangent vectors cannot ride on the run above), so
+//!   a map of exponents gets the engine's threads, chunks, statuses and store for free.
 
 use super::error::SweepError;
 use crate::model::{N_DOF, N_STATES, STATE_NAMES};
@@ -46,6 +50,34 @@ pub struct Attractors {
     pub tol: f64,
 }
 
+/// The Lyapunov estimator of the [`MeasureSpec::lyapunov`] measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LyapunovEstimator {
+    /// Benettin's method on the variational equations (the `k` largest exponents).
+    Variational {
+        /// Largest `ln(max R_jj / min R_jj)` accepted over one interval (see
+        /// [`crate::analysis::LyapunovOptions::max_spread`]).
+        max_spread: f64,
+    },
+    /// The two-trajectory estimate of the largest exponent.
+    Divergence {
+        /// Initial and renormalised distance of the second trajectory.
+        d0: f64,
+    },
+}
+
+/// Settings of the Lyapunov measure; the measurement starts at [`MeasureSpec::transient`] and
+/// uses the sweep's integrator options (so also its method: `rodas` in stick phases).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LyapunovMeasure {
+    /// Number `k` of exponents (`1..=16`; 1 for the two-trajectory estimate).
+    pub n_exponents: usize,
+    /// Longest interval between re-orthonormalisations (renormalisations).
+    pub renorm_interval: f64,
+    /// The estimator.
+    pub estimator: LyapunovEstimator,
+}
+
 /// The measures of a sweep and their settings.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeasureSpec {
@@ -63,6 +95,9 @@ pub struct MeasureSpec {
     /// Record the fraction of time with `|v_rel_i| < threshold` (m/s) while in contact
     /// (`N_i > 0`), `i = 1, 2`.
     pub stick_threshold: Option<f64>,
+    /// Record Lyapunov exponents (a separate run of the variational equations or of a pair of
+    /// trajectories; forward spans only).
+    pub lyapunov: Option<LyapunovMeasure>,
     /// Time (absolute, inside the span) from which the transient measures count.
     pub transient: f64,
     /// Size of the uniform sample on `[transient, t_end]` (for extrema, stick fraction and
@@ -74,6 +109,21 @@ impl MeasureSpec {
     /// Whether any measure needs the uniform sample.
     pub fn needs_samples(&self) -> bool {
         self.trajectory || self.extrema.is_some() || self.stick_threshold.is_some()
+    }
+
+    /// Whether any measure needs the plain run (all but the Lyapunov exponents do).
+    pub fn needs_run(&self) -> bool {
+        self.final_state
+            || self.trajectory
+            || self.attractors.is_some()
+            || self.poincare.is_some()
+            || self.extrema.is_some()
+            || self.stick_threshold.is_some()
+    }
+
+    /// Number of Lyapunov exponents per point (0 without that measure).
+    pub fn n_exponents(&self) -> usize {
+        self.lyapunov.map_or(0, |l| l.n_exponents)
     }
 }
 
@@ -159,6 +209,9 @@ impl MeasurePlan {
                 return Err(SweepError::invalid("attractor_states", "must be finite"));
             }
         }
+        if let Some(l) = &spec.lyapunov {
+            check_lyapunov(l, t_span)?;
+        }
         let mut events = Vec::new();
         let mut section = None;
         if let Some(s) = &spec.poincare {
@@ -236,6 +289,51 @@ impl MeasurePlan {
             Output::Steps => &[],
         }
     }
+}
+
+fn check_lyapunov(l: &LyapunovMeasure, (t0, t1): (f64, f64)) -> Result<(), SweepError> {
+    if t1 < t0 {
+        return Err(SweepError::invalid(
+            "t_span",
+            "the Lyapunov measure needs a forward span (t_end > t0)",
+        ));
+    }
+    let most = match l.estimator {
+        LyapunovEstimator::Variational { max_spread } => {
+            if !(max_spread.is_finite() && max_spread > 0.0) {
+                return Err(SweepError::invalid(
+                    "max_spread",
+                    format!("must be positive and finite, got {max_spread}"),
+                ));
+            }
+            N_STATES
+        }
+        LyapunovEstimator::Divergence { d0 } => {
+            if !(d0.is_finite() && d0 > 0.0) {
+                return Err(SweepError::invalid(
+                    "d0",
+                    format!("must be positive and finite, got {d0}"),
+                ));
+            }
+            1
+        }
+    };
+    if !(1..=most).contains(&l.n_exponents) {
+        return Err(SweepError::invalid(
+            "n_exponents",
+            format!(
+                "must lie in 1..={most} for this estimator, got {}",
+                l.n_exponents
+            ),
+        ));
+    }
+    if !(l.renorm_interval.is_finite() && l.renorm_interval > 0.0) {
+        return Err(SweepError::invalid(
+            "renorm_interval",
+            format!("must be positive and finite, got {}", l.renorm_interval),
+        ));
+    }
+    Ok(())
 }
 
 /// `n >= 2` equally spaced times from `a` to `b`, the last exactly `b`.

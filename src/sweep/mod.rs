@@ -3,7 +3,7 @@
 //!
 //! * [`points`]: the table of points (overrides of a base parameter set and initial state);
 //! * [`measures`]: what is measured (final state, attractor, Poincare section, extrema, stick
-//!   fraction, optionally the sampled trajectory) and its compilation into output times and
+//!   fraction, Lyapunov exponents, optionally the sampled trajectory) and its compilation into output times and
 //!   events;
 //! * [`attractor`]: matching a final state against fixed-point states;
 //! * [`evaluate`](mod@evaluate): one point: one run, reduced to its measures;
@@ -25,7 +25,9 @@ pub mod status;
 
 pub use engine::{run, run_chunked, SweepSpec};
 pub use error::SweepError;
-pub use measures::{sample_times, Attractors, MeasurePlan, MeasureSpec, Section};
+pub use measures::{
+    sample_times, Attractors, LyapunovEstimator, LyapunovMeasure, MeasurePlan, MeasureSpec, Section,
+};
 pub use points::{chunk_ranges, Points};
 pub use result::{PointResult, SweepResult};
 pub use status::PointStatus;

@@ -37,6 +37,8 @@ pub struct PointResult {
     pub extrema: [f64; 2],
     /// Fraction of the sample with `|v_rel_i| < threshold` and contact (`N_i > 0`), `i = 1, 2`.
     pub stick_fraction: [f64; 2],
+    /// The Lyapunov exponents (largest first, the order of the QR decomposition).
+    pub lyapunov: Vec<f64>,
 }
 
 impl PointResult {
@@ -61,6 +63,7 @@ impl PointResult {
             poincare_count: 0,
             extrema: [f64::NAN; 2],
             stick_fraction: [f64::NAN; 2],
+            lyapunov: vec![f64::NAN; s.n_exponents()],
         }
     }
 }
@@ -99,6 +102,8 @@ pub struct SweepResult {
     pub amplitude: Vec<f64>,
     /// `n` rows of 2 (oscillators 1 and 2).
     pub stick_fraction: Vec<f64>,
+    /// `n` rows of `n_exponents`.
+    pub lyapunov: Vec<f64>,
 }
 
 impl SweepResult {
@@ -138,6 +143,9 @@ impl SweepResult {
             if s.stick_threshold.is_some() {
                 out.stick_fraction.extend_from_slice(&p.stick_fraction);
             }
+            if s.lyapunov.is_some() {
+                out.lyapunov.extend_from_slice(&p.lyapunov);
+            }
         }
         out
     }
@@ -159,5 +167,6 @@ impl SweepResult {
         self.extrema_max.extend(other.extrema_max);
         self.amplitude.extend(other.amplitude);
         self.stick_fraction.extend(other.stick_fraction);
+        self.lyapunov.extend(other.lyapunov);
     }
 }

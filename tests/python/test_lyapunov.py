@@ -135,3 +135,17 @@ def test_map_over_two_parameters():
     artists = m.plot(ax=ax)
     assert len(artists) == 2
     plt.close(fig)
+
+
+def test_rosenbrock_integrator_gives_the_same_exponents():
+    # A different integration method (the L-stable RODAS, with its own step sequence) for the
+    # trajectory and its tangent vectors: the exponents agree to the integration accuracy.
+    p = ss.Params(m=0.1, kappa=0.35, v_dr=0.05)
+    kw = dict(n=2, transient=2.0, rtol=1e-9, atol=1e-11, history_points=0)
+    explicit = ss.lyapunov(p, (0.0, 12.0), **kw)
+    rodas = ss.lyapunov(p, (0.0, 12.0), integrator="rodas", **kw)
+    np.testing.assert_allclose(rodas.exponents, explicit.exponents, rtol=0, atol=1e-4)
+    np.testing.assert_allclose(rodas.y_end, explicit.y_end, rtol=1e-5, atol=1e-7)
+    with pytest.raises(ss.OptionError) as info:
+        ss.lyapunov(p, (0.0, 1.0), integrator="euler")
+    assert info.value.field == "integrator"

@@ -36,8 +36,10 @@ def error_of(path: Path | str) -> str:
 
 
 def test_every_paper_figure_is_shipped():
+    # Besides the paper's figures the package ships classic1dof (tests/python/test_reduced.py).
     names = [name for name, _ in list_scenes()]
-    assert names == PAPER
+    assert [n for n in names if n.startswith("fig")] == PAPER
+    assert set(names) - set(PAPER) == {"classic1dof"}
 
 
 @pytest.mark.parametrize("name", PAPER)

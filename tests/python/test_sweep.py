@@ -322,7 +322,7 @@ def test_bad_grids_name_the_key(grid, error, field, match):
 @pytest.mark.parametrize(
     ("kwargs", "field"),
     [
-        ({"measures": ("final_state", "lyapunov")}, "measures"),
+        ({"measures": ("final_state", "entropy")}, "measures"),
         ({"measures": "final_state"}, "measures"),
         ({"variable": "phi9"}, "variable"),
         ({"measures": ("poincare",), "variable": "N1"}, "section"),

@@ -110,6 +110,12 @@ impl Stepper for Dop853 {
     }
 
     #[inline]
+    fn f_new(&self) -> Option<&[f64]> {
+        // Evaluated by `accept`, which runs before the driver asks.
+        Some(&self.work.k[FSAL_STAGE])
+    }
+
+    #[inline]
     fn y_new(&self) -> &[f64] {
         &self.work.y_new
     }

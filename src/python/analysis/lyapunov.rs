@@ -1,6 +1,7 @@
 //! `lyapunov` and `lyapunov_map`: Benettin's method or the two-trajectory estimate on one
-//! trajectory, and the largest exponent over a table of parameter points (the sweep engine's
-//! `Points`, run in parallel).
+//! trajectory, and the largest exponent over a table of parameter points (the sweep engine with
+//! its Lyapunov measure). `integrator` picks the method of `ode::solve` (`"rodas"` for stiff
+//! stick phases).
 
 use std::sync::atomic::Ordering;
 
@@ -24,7 +25,7 @@ use crate::sweep::Points;
 #[pyo3(signature = (
     params, t_span, y0, *, rtol, atol, friction="tanh", method="variational", n_exponents=1,
     transient=0.0, renorm_interval=1.0, max_spread=12.0, history_points=400, trace=false,
-    d0=1e-8, max_step=f64::INFINITY, max_steps=100_000_000
+    d0=1e-8, max_step=f64::INFINITY, max_steps=100_000_000, integrator="dopri5"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov_py<'py>(
@@ -45,11 +46,12 @@ pub fn lyapunov_py<'py>(
     d0: f64,
     max_step: f64,
     max_steps: u64,
+    integrator: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params)?;
     let friction = friction_from(friction)?;
     let y0 = state_from(&y0, "y0")?;
-    let ode = ode_options(rtol, atol, max_step, max_steps);
+    let ode = ode_options(rtol, atol, max_step, max_steps, integrator)?;
     let d = PyDict::new(py);
     match method {
         "variational" => {
@@ -123,7 +125,7 @@ pub fn lyapunov_py<'py>(
 #[pyo3(signature = (
     params, y0, param_index, param_values, t_span, *, rtol, atol, friction="tanh",
     method="variational", n_exponents=1, transient=0.0, renorm_interval=1.0, max_spread=12.0,
-    d0=1e-8, max_step=f64::INFINITY, max_steps=100_000_000, threads=None
+    d0=1e-8, max_step=f64::INFINITY, max_steps=100_000_000, threads=None, integrator="dopri5"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov_map_py<'py>(
@@ -145,6 +147,7 @@ pub fn lyapunov_map_py<'py>(
     max_step: f64,
     max_steps: u64,
     threads: Option<usize>,
+    integrator: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params)?;
     let friction = friction_from(friction)?;
@@ -163,7 +166,7 @@ pub fn lyapunov_map_py<'py>(
         .to_vec();
     let points = Points::new(p, y0, param_index, values, Vec::new(), Vec::new(), n)
         .map_err(BindingError::from)?;
-    let ode = ode_options(rtol, atol, max_step, max_steps);
+    let ode = ode_options(rtol, atol, max_step, max_steps, integrator)?;
     let spec = match method {
         "variational" => MapMethod::Variational(LyapunovOptions {
             n_exponents,

@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 
 use super::error::BindingError;
 use crate::analysis::AnalysisError;
-use crate::ode::{Options, Stats};
+use crate::ode::{Method, Options, Stats};
 use crate::simulate::Friction;
 
 pub(super) fn friction_from(name: &str) -> Result<Friction, BindingError> {
@@ -30,19 +30,28 @@ pub(super) fn friction_from(name: &str) -> Result<Friction, BindingError> {
     })
 }
 
+/// The integrator options of an analysis; `method` (`"dopri5"`, `"rodas"`, ...) brings its own
+/// step-control defaults, as in `simulate`.
 pub(super) fn ode_options(
     rtol: Vec<f64>,
     atol: Vec<f64>,
     max_step: f64,
     max_steps: u64,
-) -> Options {
-    Options {
+    method: &str,
+) -> Result<Options, BindingError> {
+    let method = Method::from_name(method).ok_or_else(|| {
+        BindingError::Option(
+            "integrator",
+            format!("integrator: unknown method '{method}'"),
+        )
+    })?;
+    Ok(Options {
         rtol,
         atol,
         max_step,
         max_steps,
-        ..Options::default()
-    }
+        ..Options::for_method(method)
+    })
 }
 
 /// The result of a watched core call: the signal first, then the core's error.

@@ -35,7 +35,7 @@ pub fn flow_derivative_py<'py>(
     let p = params_from(&params)?;
     let friction = friction_from(friction)?;
     let y0 = state_from(&y0, "y0")?;
-    let ode = ode_options(rtol, atol, max_step, max_steps);
+    let ode = ode_options(rtol, atol, max_step, max_steps, "dopri5")?;
     let r = finish(watched(py, "flow_derivative", |cancel| {
         let mut stop = || cancel.load(Ordering::Relaxed);
         model_flow_derivative(&p, friction, t_span, &y0, &ode, &mut stop)
@@ -85,7 +85,7 @@ pub fn periodic_orbit_py<'py>(
         max_return_time,
         tol,
         max_iter,
-        ode: ode_options(rtol, atol, max_step, max_steps),
+        ode: ode_options(rtol, atol, max_step, max_steps, "dopri5")?,
     };
     let r = finish(watched(py, "periodic_orbit", |cancel| {
         let mut stop = || cancel.load(Ordering::Relaxed);

@@ -1,0 +1,237 @@
+//! [`ReducedSwitch`]: a [`ReducedModel`] with the exact, event-driven stick-slip friction of
+//! [`crate::model::switch_friction`] (its module docs give the modes, the switching functions and
+//! the chattering guard; the logic here is the same, per present block).
+//!
+//! Only blocks on which friction acts have modes and switching functions (three each, in block
+//! order); an absent block 2, or every block when friction is absent, stays in the mode
+//! [`BlockMode::Free`] (no friction force) for the whole run, so its mode never changes and is
+//! never listed as a transition.
+
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use super::dual::Dual;
+use super::forces::kinetic_friction;
+use super::mode::{BlockMode, Mode};
+use super::params::Params;
+use super::parts::Parts;
+use super::real::Real;
+use super::reduced::{dual_jacobian, BlockTerms, DualRhs, ReducedError, ReducedModel};
+use crate::ode::System;
+
+/// Switching functions per block with friction.
+const SWITCHES_PER_BLOCK: usize = 3;
+
+/// A [`ReducedModel`] with event-driven stick-slip friction. Each run needs its own value:
+/// [`System::start`] resets the mode (kept in an atomic cell for the reasons given at
+/// [`crate::model::SwitchFriction`]).
+#[derive(Debug)]
+pub struct ReducedSwitch {
+    /// The model.
+    pub model: ReducedModel,
+    /// Blocks with friction, in order: block `friction_sides[k]` owns switching functions
+    /// `3k .. 3k + 3`.
+    friction_sides: Vec<usize>,
+    mode: AtomicU8,
+}
+
+impl ReducedSwitch {
+    /// The system of `parts` with validated parameters; the blocks with friction slip forwards
+    /// until [`System::start`] looks at the initial state.
+    ///
+    /// # Errors
+    ///
+    /// As [`ReducedModel::new`].
+    pub fn new(params: Params, parts: Parts) -> Result<Self, ReducedError> {
+        let model = ReducedModel::new(params, parts)?;
+        let friction_sides: Vec<usize> = (0..2).filter(|&i| model.sides[i].friction).collect();
+        let sys = Self {
+            model,
+            friction_sides,
+            mode: AtomicU8::new(0),
+        };
+        let initial = [0, 1].map(|i| {
+            if sys.model.sides[i].friction {
+                BlockMode::SlipForward
+            } else {
+                BlockMode::Free
+            }
+        });
+        sys.set_mode(Mode(initial));
+        Ok(sys)
+    }
+
+    /// The current modes of both blocks.
+    pub fn current_mode(&self) -> Mode {
+        Mode::from_code(u64::from(self.mode.load(Ordering::Relaxed)))
+            .unwrap_or(Mode([BlockMode::Free, BlockMode::Free]))
+    }
+
+    /// Sets the modes of both blocks.
+    pub fn set_mode(&self, mode: Mode) {
+        // Codes are below 16 (Mode::code).
+        self.mode.store(mode.code() as u8, Ordering::Relaxed);
+    }
+
+    /// The block terms of block `i` at `y` (f64).
+    fn terms(&self, i: usize, y: &[f64]) -> BlockTerms<f64> {
+        self.model.block_terms(i, y, self.model.coupling(y))
+    }
+
+    /// Mode at `v_rel = 0`: stick strictly inside the friction cone, else slip towards the
+    /// needed force (as [`crate::model::switch_friction::at_rest`]).
+    fn at_rest(&self, i: usize, y: &[f64]) -> BlockMode {
+        let f = self.terms(i, y);
+        let limit = self.model.sides[i].mu_st * f.normal;
+        let required = -f.horizontal;
+        if required.abs() < limit {
+            BlockMode::Stick
+        } else if required >= 0.0 {
+            BlockMode::SlipForward
+        } else {
+            BlockMode::SlipBackward
+        }
+    }
+
+    fn in_contact(&self, i: usize, y: &[f64], v_rel: f64) -> BlockMode {
+        if v_rel > 0.0 {
+            BlockMode::SlipForward
+        } else if v_rel < 0.0 {
+            BlockMode::SlipBackward
+        } else {
+            self.at_rest(i, y)
+        }
+    }
+
+    /// The friction force on block `i` in mode `m` (zero for a block without friction, which
+    /// is always [`BlockMode::Free`]).
+    pub fn friction_force(&self, i: usize, m: BlockMode, y: &[f64]) -> f64 {
+        if !self.model.sides[i].present {
+            return 0.0;
+        }
+        block_friction(&self.model, i, m, &self.terms(i, y))
+    }
+
+    /// The right-hand side in mode `mode`, for any scalar type.
+    pub fn rhs_in_mode<T: Real>(&self, mode: Mode, y: &[T], dydt: &mut [T]) {
+        let model = &self.model;
+        model.rhs_with(y, dydt, |i, f| match mode.0[i] {
+            // A sticking block moves with the belt: x_i'' = 0 exactly.
+            BlockMode::Stick => T::constant(0.0),
+            BlockMode::Free => f.horizontal / model.sides[i].mass,
+            m => (f.horizontal + block_friction(model, i, m, f)) / model.sides[i].mass,
+        });
+    }
+}
+
+/// Friction force on block `i` in mode `m` given its terms (as
+/// [`crate::model::switch_friction`]): `s mu_k N` in slip, `-H_i` in stick, zero when free.
+#[inline]
+fn block_friction<T: Real>(model: &ReducedModel, i: usize, m: BlockMode, f: &BlockTerms<T>) -> T {
+    let s = &model.sides[i];
+    match m {
+        BlockMode::SlipForward => kinetic_friction(f.normal, f.v_rel, s.mu_st, s.delta),
+        BlockMode::SlipBackward => -kinetic_friction(f.normal, -f.v_rel, s.mu_st, s.delta),
+        BlockMode::Stick => -f.horizontal,
+        BlockMode::Free => T::constant(0.0),
+    }
+}
+
+struct ModeRhs<'a>(&'a ReducedSwitch, Mode);
+
+impl DualRhs for ModeRhs<'_> {
+    fn eval<const N: usize>(&self, y: &[Dual<N>], dydt: &mut [Dual<N>]) {
+        self.0.rhs_in_mode(self.1, y, dydt);
+    }
+}
+
+impl System for ReducedSwitch {
+    fn dim(&self) -> usize {
+        self.model.layout().dim()
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.rhs_in_mode(self.current_mode(), y, dydt);
+    }
+
+    fn n_switches(&self) -> usize {
+        SWITCHES_PER_BLOCK * self.friction_sides.len()
+    }
+
+    fn switches(&self, _t: f64, y: &[f64], out: &mut [f64]) {
+        let mode = self.current_mode();
+        let coupling = self.model.coupling(y);
+        for (k, &i) in self.friction_sides.iter().enumerate() {
+            let f = self.model.block_terms(i, y, coupling);
+            let limit = self.model.sides[i].mu_st * f.normal;
+            let required = -f.horizontal;
+            let (g1, g2) = match mode.0[i] {
+                BlockMode::SlipForward => (f.v_rel, 1.0),
+                BlockMode::SlipBackward => (-f.v_rel, 1.0),
+                BlockMode::Stick => (limit - required, limit + required),
+                BlockMode::Free => (1.0, 1.0),
+            };
+            let o = &mut out[SWITCHES_PER_BLOCK * k..SWITCHES_PER_BLOCK * (k + 1)];
+            o[0] = f.normal;
+            o[1] = g1;
+            o[2] = g2;
+        }
+    }
+
+    /// Free where `N_i <= 0` (Eq. (2)), else slip with the sign of `v_rel` or the mode at rest;
+    /// blocks without friction stay free.
+    fn start(&self, _t: f64, y: &mut [f64]) {
+        let mut mode = Mode([BlockMode::Free, BlockMode::Free]);
+        for &i in &self.friction_sides {
+            let f = self.terms(i, y);
+            mode.0[i] = if f.normal <= 0.0 {
+                BlockMode::Free
+            } else {
+                self.in_contact(i, y, f.v_rel)
+            };
+        }
+        self.set_mode(mode);
+    }
+
+    fn on_switch(&self, index: usize, sign: i32, _t: f64, y: &mut [f64]) {
+        let (k, j) = (index / SWITCHES_PER_BLOCK, index % SWITCHES_PER_BLOCK);
+        let Some(&i) = self.friction_sides.get(k) else {
+            return;
+        };
+        let x_dot = self.model.sides[i].x_dot;
+        let v_dr = self.model.params.v_dr;
+        let mut mode = self.current_mode();
+        let old = mode.0[i];
+        let new = match (j, old) {
+            (0, BlockMode::Free) if sign > 0 => self.in_contact(i, y, v_dr - y[x_dot]),
+            (0, BlockMode::Free) => old,
+            (0, _) if sign < 0 => BlockMode::Free,
+            (1, BlockMode::SlipForward | BlockMode::SlipBackward) if sign < 0 => {
+                // On the surface v_rel = 0 exactly, whatever follows (see switch_friction).
+                y[x_dot] = v_dr;
+                self.at_rest(i, y)
+            }
+            (1 | 2, BlockMode::Stick) if sign < 0 => self.at_rest(i, y),
+            _ => old,
+        };
+        mode.0[i] = new;
+        self.set_mode(mode);
+    }
+
+    fn mode(&self) -> u64 {
+        self.current_mode().code()
+    }
+
+    fn jacobian(&self, _t: f64, y: &[f64], jac: &mut [f64]) -> bool {
+        dual_jacobian(self.dim(), y, jac, ModeRhs(self, self.current_mode()))
+    }
+
+    /// Zero: the model is autonomous.
+    fn time_derivative(&self, _t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt.fill(0.0);
+        true
+    }
+
+    fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
+        self.model.admissible(y)
+    }
+}
