@@ -87,7 +87,7 @@ def vdr_sweep(n: int, t_end: float, workers: int) -> float:
     grid = {"v_dr": np.linspace(0.005, 0.5, n)}
     seconds = timed(
         lambda: sweep(FIG11, grid, (0.0, t_end), workers=workers, max_steps=10**7, progress=False),
-        repeat=1,
+        repeat=2,
         key=f"vdr{workers}",
     )
     return n / seconds
@@ -97,7 +97,7 @@ def basin_grid(workers: int) -> float:
     grid = {"kappa": np.linspace(0.34, 0.37, 24), "phi1": np.linspace(-0.6, 0.6, 24)}
     seconds = timed(
         lambda: sweep(FIG5, grid, (0.0, 20.0), workers=workers, progress=False),
-        repeat=1,
+        repeat=2,
         key=f"basins{workers}",
     )
     return 24 * 24 / seconds
@@ -147,7 +147,9 @@ def peak_memory_mb(n: int) -> float:
 
 
 def scaling() -> dict[str, dict[str, float]]:
-    """Points per second on 1 and 2 threads: the Fig. 11 v_dr sweep and the basin grid."""
+    """Points per second on 1 and 2 threads: the Fig. 11 v_dr sweep and the basin grid (best of
+    two runs each, after a warm-up run, so that first-call costs do not favour either)."""
+    sweep(FIG11, {"v_dr": np.linspace(0.005, 0.5, 64)}, (0.0, 1.0), progress=False)
     n, t_end = 1000, 1.0
     one, two = vdr_sweep(n, t_end, 1), vdr_sweep(n, t_end, 2)
     vdr = {

@@ -8,7 +8,9 @@
 use thiserror::Error;
 
 use crate::model::{state_index, Observable, ParamError, Params, StickSlip, SwitchFriction};
-use crate::ode::{self, Direction, Event, InputError, Interrupt, Options, Output, Solution};
+use crate::ode::{
+    self, Direction, Event, InputError, Interrupt, Options, Output, Solution, System,
+};
 
 /// The integration method of a run, chosen by `Options::method` (`Options::for_method` gives the
 /// reference code's step control for it): DOPRI5, DOP853, RODAS, or `Auto`.
@@ -140,7 +142,9 @@ pub fn make_events<'a>(
     p: &'a Params,
     specs: &[EventSpec],
 ) -> Result<Vec<Event<'a>>, SimulateError> {
-    build_events(specs, move |q: &Quantity, y: &[f64]| q.eval(p, y))
+    build_events(specs, full_quantity, move |q: &Quantity, y: &[f64]| {
+        q.eval(p, y)
+    })
 }
 
 /// Builds integrator events for `specs` on the event-driven model `sys`: a friction force in an
@@ -149,41 +153,100 @@ pub fn make_switch_events<'a>(
     sys: &'a SwitchFriction,
     specs: &[EventSpec],
 ) -> Result<Vec<Event<'a>>, SimulateError> {
-    build_events(specs, move |q: &Quantity, y: &[f64]| q.eval_switch(sys, y))
+    build_events(specs, full_quantity, move |q: &Quantity, y: &[f64]| {
+        q.eval_switch(sys, y)
+    })
 }
 
-/// Validates `specs` and turns each into `eval(quantity, y) - level`.
-fn build_events<'a, Q>(specs: &[EventSpec], eval: Q) -> Result<Vec<Event<'a>>, SimulateError>
+/// The quantity of the full model named by event `index`.
+fn full_quantity(index: usize, name: &str) -> Result<Quantity, SimulateError> {
+    Quantity::from_name(name).ok_or_else(|| SimulateError::UnknownEvent {
+        index,
+        name: name.to_owned(),
+    })
+}
+
+/// Validates `specs` and turns each into `eval(quantity, y) - level`, for any model: `resolve`
+/// finds the quantity of event `index` by name (or says why it cannot), `eval` evaluates it at
+/// a state. The level and direction are checked here, after the name, with the same errors
+/// for every model.
+pub fn build_events<'a, Q, E>(
+    specs: &[EventSpec],
+    resolve: impl Fn(usize, &str) -> Result<Q, E>,
+    eval: impl Fn(&Q, &[f64]) -> f64 + Clone + Send + Sync + 'a,
+) -> Result<Vec<Event<'a>>, E>
 where
-    Q: Fn(&Quantity, &[f64]) -> f64 + Copy + Send + Sync + 'a,
+    Q: Send + Sync + 'a,
+    E: From<SimulateError>,
 {
     specs
         .iter()
         .enumerate()
         .map(|(index, s)| {
-            let q = Quantity::from_name(&s.name).ok_or_else(|| SimulateError::UnknownEvent {
-                index,
-                name: s.name.clone(),
-            })?;
+            let q = resolve(index, &s.name)?;
             if !s.level.is_finite() {
                 return Err(SimulateError::EventLevel {
                     index,
                     name: s.name.clone(),
                     level: s.level,
-                });
+                }
+                .into());
             }
             if !(-1..=1).contains(&s.direction) {
                 return Err(SimulateError::EventDirection {
                     index,
                     name: s.name.clone(),
                     direction: s.direction,
-                });
+                }
+                .into());
             }
-            let level = s.level;
+            let (level, eval) = (s.level, eval.clone());
             let g = move |_t: f64, y: &[f64]| eval(&q, y) - level;
             Ok(Event::new(g, Direction::from_sign(s.direction), s.terminal))
         })
         .collect()
+}
+
+/// What a run integrates apart from its system and events: the span, the initial state, the
+/// options, the output asked for and whether to keep the dense output. Shared by [`simulate`]
+/// and [`crate::model::simulate_reduced`], so that every model is integrated by one call.
+#[derive(Debug, Clone, Copy)]
+pub struct RunSpec<'a> {
+    /// `(t0, t_end)` (s).
+    pub t_span: (f64, f64),
+    /// The initial state, in the system's layout.
+    pub y0: &'a [f64],
+    /// Integrator options.
+    pub opts: &'a Options,
+    /// Output times or every step.
+    pub output: &'a Output,
+    /// Whether the solution keeps its interpolants.
+    pub dense_output: bool,
+}
+
+impl RunSpec<'_> {
+    /// Integrates `sys` with `events` ([`ode::solve`]).
+    ///
+    /// # Errors
+    ///
+    /// The integrator's [`InputError`] for invalid input.
+    pub fn solve<S: System>(
+        &self,
+        sys: &S,
+        events: &[Event<'_>],
+        interrupt: Interrupt<'_>,
+    ) -> Result<Solution, InputError> {
+        ode::solve(
+            sys,
+            self.t_span,
+            self.y0,
+            self.opts,
+            self.output,
+            events,
+            self.dense_output,
+            interrupt,
+        )
+    }
 }
 
 /// Integrates the model with parameters `params` and friction law `friction` over `t_span` from
@@ -203,34 +266,37 @@ pub fn simulate(
     dense_output: bool,
     interrupt: Interrupt<'_>,
 ) -> Result<Solution, SimulateError> {
+    let run = RunSpec {
+        t_span,
+        y0,
+        opts,
+        output,
+        dense_output,
+    };
+    simulate_run(params, friction, &run, events, interrupt)
+}
+
+/// [`simulate`] with the span, initial state, options and output given as one [`RunSpec`] (the
+/// form the binding uses for the full and the reduced models alike).
+///
+/// Invalid input is an `Err`; a numerical failure is an `Ok` solution whose `outcome` holds it.
+pub fn simulate_run(
+    params: &Params,
+    friction: Friction,
+    run: &RunSpec<'_>,
+    events: &[EventSpec],
+    interrupt: Interrupt<'_>,
+) -> Result<Solution, SimulateError> {
     let solution = match friction {
         Friction::Tanh => {
             let sys = StickSlip::new(*params)?;
             let events = make_events(&sys.params, events)?;
-            ode::solve(
-                &sys,
-                t_span,
-                y0,
-                opts,
-                output,
-                &events,
-                dense_output,
-                interrupt,
-            )
+            run.solve(&sys, &events, interrupt)
         }
         Friction::Switch => {
             let sys = SwitchFriction::new(*params)?;
             let events = make_switch_events(&sys, events)?;
-            ode::solve(
-                &sys,
-                t_span,
-                y0,
-                opts,
-                output,
-                &events,
-                dense_output,
-                interrupt,
-            )
+            run.solve(&sys, &events, interrupt)
         }
     };
     Ok(solution?)

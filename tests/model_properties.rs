@@ -191,7 +191,10 @@ fn the_partial_solution_stays_finite_when_the_state_overflows_at_a_switch() {
         ("cp2", 0.0),
         ("L1", 0.1261749155956343),
         ("L2", 0.07480805267319478),
-        ("kappa1", 1.0790541836833079),
+        // Found with kappa1 = 1.079; without the repelling force the run overflows at a switch
+        // the same way, while with it the bob races at its body and the model's step limit
+        // (bob_step_limit) keeps the steps short of the overflow until max_steps.
+        ("kappa1", 0.0),
         ("kappa2", 0.0),
         ("mu1_st", 326.44119073964316),
         ("mu2_st", 40.05826202098996),

@@ -12,12 +12,33 @@
 
 use stickslip::model::mode::transitions;
 use stickslip::model::reduced_run::simulate_reduced;
+use stickslip::model::ReducedRunError;
 use stickslip::model::{
     jacobian, rhs, BlockMode, Params, Parts, Reduced, ReducedSwitch, StickSlip, N_PARTS, N_STATES,
     PART_NAMES, STATE_NAMES,
 };
 use stickslip::ode::{self, Method, Options, Output, System};
-use stickslip::simulate::Friction;
+use stickslip::simulate::{Friction, RunSpec};
+
+/// A reduced run without events or dense output.
+fn reduced_run(
+    p: &Params,
+    parts: Parts,
+    friction: Friction,
+    t_span: (f64, f64),
+    y0: &[f64],
+    opts: &Options,
+    output: &Output,
+) -> Result<ode::Solution, ReducedRunError> {
+    let run = RunSpec {
+        t_span,
+        y0,
+        opts,
+        output,
+        dense_output: false,
+    };
+    simulate_reduced(p, parts, friction, &run, &[], &mut || false)
+}
 
 /// Every consistent set of parts (those `Parts::validate` accepts).
 fn all_parts() -> Vec<Parts> {
@@ -322,19 +343,7 @@ fn reduced_trajectories_equal_the_full_model_with_absent_parts_held_fixed() {
         .unwrap();
         assert!(want.success(), "{:?}", want.outcome);
         let y0 = reduce(&parts, &full0);
-        let got = simulate_reduced(
-            &p,
-            parts,
-            Friction::Tanh,
-            (0.0, 2.0),
-            &y0,
-            &opts,
-            &out,
-            &[],
-            false,
-            &mut || false,
-        )
-        .unwrap();
+        let got = reduced_run(&p, parts, Friction::Tanh, (0.0, 2.0), &y0, &opts, &out).unwrap();
         assert!(got.success(), "{:?}", got.outcome);
         let layout = parts.layout();
         let n = layout.dim();
@@ -380,7 +389,7 @@ fn one_dof_oscillator_without_friction_is_the_damped_harmonic_oscillator() {
             } else {
                 1e-12
             };
-            let sol = simulate_reduced(
+            let sol = reduced_run(
                 &p,
                 bare,
                 Friction::Tanh,
@@ -388,9 +397,6 @@ fn one_dof_oscillator_without_friction_is_the_damped_harmonic_oscillator() {
                 &[x0, v0],
                 &options(method, rtol, 1e-14),
                 &Output::Times(times.clone()),
-                &[],
-                false,
-                &mut || false,
             )
             .unwrap();
             assert!(sol.success());
@@ -438,7 +444,7 @@ fn classic_oscillator_with_constant_friction_follows_the_analytic_stick_slip_cyc
     let t_end = t2 + 0.9 * 2.0 * std::f64::consts::PI / w;
     let times: Vec<f64> = (0..=200).map(|k| t_end * k as f64 / 200.0).collect();
     for method in [Method::Dopri5, Method::Dop853, Method::Rodas] {
-        let sol = simulate_reduced(
+        let sol = reduced_run(
             &p,
             Parts::CLASSIC,
             Friction::Switch,
@@ -446,9 +452,6 @@ fn classic_oscillator_with_constant_friction_follows_the_analytic_stick_slip_cyc
             &[0.0, 0.0],
             &options(method, 1e-11, 1e-14),
             &Output::Times(times.clone()),
-            &[],
-            false,
-            &mut || false,
         )
         .unwrap();
         assert!(sol.success(), "{:?}", sol.outcome);

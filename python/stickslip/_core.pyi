@@ -31,7 +31,6 @@ __all__ = [
     "reduced_state_names",
     "rhs",
     "solve",
-    "solve_reduced",
     "sweep_chunk",
     "sweep_statuses",
     "time_rhs",
@@ -97,6 +96,7 @@ def solve(
     event_scan: int = 4,
     friction: str = "tanh",
     method: str = "dopri5",
+    parts: list[str] | None = None,
 ) -> dict[str, Any]: ...
 def reduced_state_names(parts: list[str]) -> list[str]: ...
 def reduced_rhs(
@@ -109,26 +109,6 @@ def reduced_quantity(
     ys: npt.NDArray[np.float64],
     modes: npt.NDArray[np.uint64] | None = None,
 ) -> npt.NDArray[np.float64]: ...
-def solve_reduced(
-    params: npt.NDArray[np.float64],
-    parts: list[str],
-    t_span: tuple[float, float],
-    y0: npt.NDArray[np.float64],
-    *,
-    rtol: list[float],
-    atol: list[float],
-    t_eval: npt.NDArray[np.float64] | None = None,
-    dense_output: bool = False,
-    max_step: float = ...,
-    first_step: float | None = None,
-    max_steps: int = 100000,
-    events: list[tuple[str, float, int, bool]] = ...,
-    stiffness_interval: int = 1000,
-    stop_on_stiffness: bool = False,
-    event_scan: int = 4,
-    friction: str = "tanh",
-    method: str = "dopri5",
-) -> dict[str, Any]: ...
 def time_rhs(
     params: npt.NDArray[np.float64],
     parts: list[str] | None,

@@ -123,8 +123,9 @@ def _eps_cases() -> list[Case]:
             expect_variant={"rodas": "ok", "auto": "ok", "switch": "ok"},
             axes=("method", "friction"),
             known_bugs={
-                "auto": "Hairer's stiffness test never fires at eps <= 1e-7 (n_stiff_steps = 0), "
-                "so auto never hands over to rodas and dopri5 runs out of max_steps"
+                "auto": "auto's own run now hands over to rodas at t = 0.0027 s and finishes "
+                "(2 887 evaluations), but its reference run at rtol = 1e-9 is auto's DOP853 "
+                "throughout (no handover at rtol <= 1e-9), which runs out of max_steps"
             },
         )
     )
@@ -179,10 +180,6 @@ def _singular_cases() -> list[Case]:
             {"dx1": 0.2, "dx1_dot": 100.0},
             t_span=(0.0, 1e-2),
             expect="SingularConfigurationError",
-            known_bugs={
-                "default": "the first steps jump over the body (the force is never sampled near "
-                "it) and the bob passes through: ok instead of SingularConfigurationError"
-            },
         ),
         Case(
             "bob-near-body",

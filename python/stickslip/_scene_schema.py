@@ -16,9 +16,11 @@ from .solution import STATE_NAMES
 __all__ = ["FIGURE_KINDS", "METHODS", "TABLES", "SceneError", "check_file"]
 
 #: Figure kinds a scene may ask for (``[outputs].figures``); ``configurations`` draws the fixed
-#: points (Figs. 3-4), the others a solution.
+#: points (Figs. 3-4), the others a solution (``coordinates``: the time history of every
+#: position the model has, as for a reduced model without pendulums).
 FIGURE_KINDS: tuple[str, ...] = (
     "angles",
+    "coordinates",
     "trajectories",
     "phase",
     "forces",

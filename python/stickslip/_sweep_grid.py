@@ -13,6 +13,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from . import _core
 from .errors import InitialStateError, OptionError, ParameterError
 from .params import PARAM_NAMES, SHORTHANDS, Params
 from .solution import STATE_NAMES
@@ -169,9 +170,15 @@ def _check_values(key: str, where: str, column: Array, base: Params) -> None:
     """Each distinct value of a parameter key must give valid parameters with the base set."""
     if key in _STATE_INDEX:
         return
+    # The core's parameter check on the base array with the key's field(s) set, as
+    # ``base.replace(key=v)`` would do it (the values are already finite reals), without
+    # building a ``Params`` per value: that cost 43 us a value, 4 s for 100,000 values.
+    targets = [_PARAM_INDEX[t] for t in SHORTHANDS.get(key, (key,))]
+    trial = np.array(base.as_array(), dtype=float)
     for v in np.unique(column):
+        trial[targets] = v
         try:
-            base.replace(**{key: float(v)})
+            _core.validate_params(trial)
         except ParameterError as exc:
             i = int(np.flatnonzero(column == v)[0])
             raise ParameterError(f"{where.format(i=i)} = {float(v)!r}: {exc}", key) from None

@@ -201,14 +201,21 @@ def _writable(out: Path) -> None:
         raise InputError(f"cannot create the output folder '{out}': {exc.strerror}") from None
 
 
+def _final(sol: Any) -> str:
+    """The final pendulum angles, or for a model without both pendulums its final positions."""
+    if {"phi1", "phi2"} <= set(sol.state_names):
+        return f"phi1 = {sol['phi1'][-1]:+.3f}, phi2 = {sol['phi2'][-1]:+.3f} rad"
+    positions = [n for n in sol.state_names if not n.endswith("_dot")]
+    return ", ".join(f"{n} = {sol[n][-1]:+.4g}" for n in positions)
+
+
 def _summary(result: Any) -> str:
     scene, sol = result.scene, result.solution
     parts = [f"{scene.name}: {result.seconds:.1f} s"]
     if sol is not None:
         parts.append(
             f"t = {sol.t[0]:g}..{sol.t[-1]:g} s, {sol.stats.n_accepted} steps, "
-            f"{sol.stats.n_rhs} rhs; final phi1 = {sol['phi1'][-1]:+.3f}, "
-            f"phi2 = {sol['phi2'][-1]:+.3f} rad"
+            f"{sol.stats.n_rhs} rhs; final {_final(sol)}"
         )
     if result.fixed_points is not None:
         n_stable = sum(bool(fp.stable) for fp in result.fixed_points)

@@ -23,12 +23,16 @@ __all__ = [
     "STICK_FACTOR",
     "plot_angles",
     "plot_configuration",
+    "plot_coordinates",
     "plot_energy",
     "plot_forces",
     "plot_phase",
     "plot_sync",
     "plot_trajectories",
     "plot_velocities",
+    "positions",
+    "present_blocks",
+    "present_pendulums",
     "running_correlation",
     "stick_mask",
     "swing_period",
@@ -59,6 +63,58 @@ def _axes(ax: Axes | None) -> Axes:
 def _tex(name: str) -> str:
     """``phi1`` -> ``\\varphi_1``."""
     return f"{_TEX[name[:-1]]}_{name[-1]}"
+
+
+def positions(sol: Solution) -> tuple[str, ...]:
+    """The position coordinates a run integrated (``x1 theta1 ... dx2`` for the full model, the
+    present ones for a reduced model), in state order."""
+    return tuple(n for n in sol.state_names if not n.endswith("_dot"))
+
+
+def present_blocks(sol: Solution) -> tuple[int, ...]:
+    """The oscillators of a run: ``(1, 2)``, or ``(1,)`` without oscillator 2."""
+    return (1, 2) if sol.parts.oscillator2 else (1,)
+
+
+def present_pendulums(sol: Solution) -> tuple[int, ...]:
+    """The pendulums of a run (1, 2 or neither)."""
+    return tuple(i for i in (1, 2) if getattr(sol.parts, f"pendulum{i}"))
+
+
+def plot_coordinates(
+    sol: Solution, names: Sequence[str] | None = None, *, ax: Axes | None = None, **kwargs: Any
+) -> list[Line2D]:
+    """Time histories of position coordinates, one line each.
+
+    Parameters
+    ----------
+    names : sequence of str, optional
+        Positions of the run (:func:`positions`); default all of them. Draw coordinates of one
+        unit together (``x1``, ``x2`` in m; ``phi1``, ``phi2`` in rad): the axis has one unit.
+    **kwargs
+        Passed to ``Axes.plot`` for every line.
+
+    Returns the lines, in the order of ``names``.
+    """
+    present = positions(sol)
+    chosen = tuple(present if names is None else names)
+    for name in chosen:
+        if name not in present:
+            raise InputError(
+                f"plot_coordinates: names must be among {', '.join(present)}, got {name!r}",
+                "names",
+            )
+    ax = _axes(ax)
+    lines: list[Line2D] = []
+    for name in chosen:
+        lines += ax.plot(sol.t, sol[name], label=f"${_tex(name)}(t)$", **kwargs)
+    units = sorted({_UNITS[n[0]][0] for n in chosen})
+    ax.set_xlabel("t [s]")
+    symbols = ", ".join(f"${_tex(n)}$" for n in chosen)
+    ax.set_ylabel(f"{symbols} [{', '.join(units)}]")
+    if len(chosen) > 1:
+        ax.legend(loc="best")
+    return lines
 
 
 def plot_angles(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -> list[Line2D]:
@@ -93,20 +149,22 @@ def plot_trajectories(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -
     """Trajectories of the bobs ``m_i`` in the x-y plane, each in its oscillator's frame (the
     repelling body at ``(0, -L_i)``), as in the paper's Figs. 5-10.
 
-    Returns the two trajectory lines, their start and end markers, and the markers of the
-    repelling bodies.
+    Only the pendulums a run has are drawn (see :func:`present_pendulums`). Returns each
+    trajectory line with its start and end markers, and the markers of the repelling bodies
+    the run has.
     """
     ax = _axes(ax)
     artists: list[Line2D] = []
-    for i in (1, 2):
+    for i in present_pendulums(sol):
         x, y = sol[f"xp{i}"], sol[f"yp{i}"]
         (line,) = ax.plot(x, y, label=f"bob $m_{i}$", **{"alpha": 0.8, **kwargs})
         (start,) = ax.plot(x[:1], y[:1], "o", color=line.get_color(), ms=4)
         (end,) = ax.plot(x[-1:], y[-1:], "s", color=line.get_color(), ms=4, mfc="none")
         artists += [line, start, end]
     # Repelling bodies (Eq. (4)-(5)), each at (0, -L_i) of its own frame.
-    bodies = [-sol.params["L1"], -sol.params["L2"]]
-    artists += ax.plot([0.0, 0.0], bodies, "k^", ms=6, label="repelling bodies")
+    bodies = [-sol.params[f"L{i}"] for i in (1, 2) if getattr(sol.parts, f"repulsion{i}")]
+    if bodies:
+        artists += ax.plot([0.0] * len(bodies), bodies, "k^", ms=6, label="repelling bodies")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -122,14 +180,14 @@ def plot_phase(
     Parameters
     ----------
     var : str
-        One of the eight positions ``x1 theta1 phi1 dx1 x2 theta2 phi2 dx2``.
+        One of the run's positions (:func:`positions`): ``x1 theta1 phi1 dx1 x2 theta2 phi2
+        dx2`` for the full model.
 
     Returns the trajectory line and its start marker.
     """
-    if var not in STATE_NAMES[:8]:
-        raise InputError(
-            f"plot_phase: var must be one of {', '.join(STATE_NAMES[:8])}, got {var!r}", "var"
-        )
+    present = positions(sol)
+    if var not in present:
+        raise InputError(f"plot_phase: var must be one of {', '.join(present)}, got {var!r}", "var")
     ax = _axes(ax)
     q, q_dot = sol[var], sol[f"{var}_dot"]
     (line,) = ax.plot(q, q_dot, lw=0.8, **kwargs)
@@ -144,8 +202,12 @@ def stick_mask(sol: Solution, i: int, threshold: float | None = None) -> npt.NDA
     """Where block ``i`` sticks to the belt: ``|v_rel_i| < threshold`` at the output times.
 
     ``threshold`` defaults to ``STICK_FACTOR * eps`` (see :data:`STICK_FACTOR`). A block that has
-    lost contact (``N_i <= 0``, Eq. (2)) does not stick.
+    lost contact (``N_i <= 0``, Eq. (2)) does not stick. A ``friction="switch"`` run knows its
+    stick phases exactly: without ``threshold`` its mode (``stick1``, ``stick2``) decides.
     """
+    if threshold is None and sol.friction == "switch":
+        exact: npt.NDArray[np.bool_] = sol.observable(f"stick{i}") == 1.0
+        return exact
     if threshold is None:
         threshold = STICK_FACTOR * sol.params["eps"]
     mask: npt.NDArray[np.bool_] = (np.abs(sol[f"v_rel{i}"]) < threshold) & (sol[f"N{i}"] > 0)
@@ -156,7 +218,7 @@ def plot_forces(
     sol: Solution,
     *,
     ax: Axes | None = None,
-    oscillators: Sequence[int] = (1, 2),
+    oscillators: Sequence[int] | None = None,
     stick_threshold: float | None = None,
 ) -> list[Artist]:
     """Normal forces ``N_i`` (solid) and friction forces ``F_fri`` (dashed) over time, with the
@@ -164,8 +226,9 @@ def plot_forces(
 
     Parameters
     ----------
-    oscillators : sequence of {1, 2}
-        Which oscillators to draw (one per axes keeps long runs legible).
+    oscillators : sequence of {1, 2}, optional
+        Which oscillators to draw (one per axes keeps long runs legible); default those of the
+        run (:func:`present_blocks`).
     stick_threshold : float, optional
         ``|v_rel|`` below which a block sticks [m/s]; default ``STICK_FACTOR * eps``.
 
@@ -173,7 +236,7 @@ def plot_forces(
     """
     ax = _axes(ax)
     artists: list[Artist] = []
-    for i in oscillators:
+    for i in present_blocks(sol) if oscillators is None else oscillators:
         color = f"C{i - 1}"
         artists += ax.plot(sol.t, sol[f"N{i}"], color=color, label=f"$N_{i}$")
         artists += ax.plot(sol.t, sol[f"Ffr{i}"], "--", color=color, label=f"$F_{{fr{i}}}$")
@@ -198,13 +261,12 @@ def plot_forces(
 
 
 def plot_velocities(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -> list[Line2D]:
-    """Relative belt velocities ``v_rel_i = v_dr - dx_i/dt`` of the blocks (zero while they
-    stick); returns the two lines."""
+    """Relative belt velocities ``v_rel_i = v_dr - dx_i/dt`` of the run's blocks (zero while
+    they stick); returns one line per block."""
     ax = _axes(ax)
-    lines = [
-        *ax.plot(sol.t, sol["v_rel1"], label=r"$v_{rel,1}$", **kwargs),
-        *ax.plot(sol.t, sol["v_rel2"], label=r"$v_{rel,2}$", **kwargs),
-    ]
+    lines: list[Line2D] = []
+    for i in present_blocks(sol):
+        lines += ax.plot(sol.t, sol[f"v_rel{i}"], label=f"$v_{{rel,{i}}}$", **kwargs)
     ax.axhline(0.0, color="0.5", lw=0.5)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(r"$v_{dr} - \dot x_i$ [m/s]")
@@ -213,8 +275,8 @@ def plot_velocities(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -> 
 
 
 def plot_energy(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -> list[Line2D]:
-    """Kinetic, potential and mechanical energy of the system and the energies of the two
-    pendulums over time; returns the five lines."""
+    """Kinetic, potential and mechanical energy of the system and the energies of the run's
+    pendulums over time; returns the lines (five for the full model)."""
     ax = _axes(ax)
     labels = {
         "E_kin": "$E_{kin}$",
@@ -223,6 +285,8 @@ def plot_energy(sol: Solution, *, ax: Axes | None = None, **kwargs: Any) -> list
         "E_pend1": "pendulum 1",
         "E_pend2": "pendulum 2",
     }
+    for i in {1, 2} - set(present_pendulums(sol)):
+        del labels[f"E_pend{i}"]
     lines: list[Line2D] = []
     for name, label in labels.items():
         style = {"lw": 0.8, "ls": ":"} if name.startswith("E_pend") else {}

@@ -1,8 +1,11 @@
 """Running a scene: simulate it, draw its figures and write its data files (the CLI's ``run``).
 
 Data format: ``<name>.npz`` (numpy's zip of arrays, readable without stickslip) with the arrays
-``t`` (n,), ``y`` (16, n), ``state_names``, ``observables`` (25, n), ``observable_names``,
-``observable_units`` and ``metadata``, a JSON string (0-d unicode array) holding the scene
+``t`` (n,), ``y`` (n_states, n) with its ``state_names`` (the 16 of the full model, or the
+reduced layout of the scene's ``[model].parts``), ``observables`` (k, n) with their
+``observable_names`` and ``observable_units`` (the 25 observables of the full model; of a
+reduced model those its parts have, plus ``stick1``/``stick2`` of its blocks for a switch
+run) and ``metadata``, a JSON string (0-d unicode array) holding the scene
 (every parameter, initial state, run options, the TOML text of the scene and of the scenes it
 extends), the package version and the outcome of the run; the same JSON is written next to it
 as ``<name>.json`` for reading by eye. Fixed-point scenes add ``fp_y`` (k, 16),
@@ -20,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from . import __version__, _core
 from .scenes import Scene
@@ -130,6 +134,20 @@ def _fig_angles(result: SceneResult) -> Figure:
     return fig  # type: ignore[no-any-return]
 
 
+def _fig_coordinates(result: SceneResult) -> Figure:
+    from .plots import plot_coordinates, positions
+
+    sol = _solution(result)
+    names = positions(sol)
+    fig, ax = _new(len(names), 1, (7.0, 1.2 + 1.6 * len(names)))
+    for k, name in enumerate(names):
+        plot_coordinates(sol, [name], ax=ax[k, 0], lw=0.8, color=f"C{k}")
+        if k + 1 < len(names):
+            ax[k, 0].sharex(ax[-1, 0])
+            ax[k, 0].set_xlabel("")
+    return fig  # type: ignore[no-any-return]
+
+
 def _fig_trajectories(result: SceneResult) -> Figure:
     from .plots import plot_trajectories
 
@@ -139,20 +157,25 @@ def _fig_trajectories(result: SceneResult) -> Figure:
 
 
 def _fig_phase(result: SceneResult) -> Figure:
-    from .plots import plot_phase
+    from .plots import plot_phase, present_blocks, present_pendulums
 
-    fig, ax = _new(1, 2, (9.0, 4.0))
-    for i in (1, 2):
-        plot_phase(_solution(result), f"phi{i}", ax=ax[0, i - 1], color=f"C{i - 1}")
+    # The pendulum angles where the run has pendulums (the paper's portraits), else the blocks.
+    sol = _solution(result)
+    pendulums = present_pendulums(sol)
+    coords = [f"phi{i}" for i in pendulums] or [f"x{i}" for i in present_blocks(sol)]
+    fig, ax = _new(1, len(coords), (max(6.0, 4.5 * len(coords)), 4.0))
+    for k, var in enumerate(coords):
+        plot_phase(sol, var, ax=ax[0, k], color=f"C{int(var[-1]) - 1}")
     return fig  # type: ignore[no-any-return]
 
 
 def _fig_forces(result: SceneResult) -> Figure:
-    from .plots import plot_forces
+    from .plots import plot_forces, present_blocks
 
-    fig, ax = _new(2, 1, (7.0, 5.5))
-    for i in (1, 2):
-        plot_forces(_solution(result), ax=ax[i - 1, 0], oscillators=(i,))
+    blocks = present_blocks(_solution(result))
+    fig, ax = _new(len(blocks), 1, (7.0, 0.5 + 2.5 * len(blocks)))
+    for k, i in enumerate(blocks):
+        plot_forces(_solution(result), ax=ax[k, 0], oscillators=(i,))
     return fig  # type: ignore[no-any-return]
 
 
@@ -244,6 +267,7 @@ def _fig_configurations(result: SceneResult) -> Figure:
 
 _FIGURES: dict[str, Callable[[SceneResult], Figure]] = {
     "angles": _fig_angles,
+    "coordinates": _fig_coordinates,
     "trajectories": _fig_trajectories,
     "phase": _fig_phase,
     "forces": _fig_forces,
@@ -265,8 +289,8 @@ def _metadata(result: SceneResult) -> dict[str, Any]:
         "scene": result.scene.to_dict(),
         "units": {
             "t": "s",
-            "states": {n: _state_unit(n) for n in STATE_NAMES},
-            "observables": dict(zip(OBSERVABLES, _core.OBSERVABLE_UNITS, strict=True)),
+            "states": {n: _state_unit(n) for n in _state_names(result)},
+            "observables": dict(_observables(result.solution)),
         },
     }
     sol = result.solution
@@ -277,15 +301,59 @@ def _metadata(result: SceneResult) -> dict[str, Any]:
             "message": sol.message,
             "n_points": int(sol.t.size),
             "t_final": float(sol.t[-1]),
-            "final_state": {n: float(v) for n, v in zip(STATE_NAMES, sol.y[:, -1], strict=True)},
+            "final_state": {
+                n: float(v) for n, v in zip(sol.state_names, sol.y[:, -1], strict=True)
+            },
             "stats": vars(sol.stats),
         }
     return meta
 
 
+def _state_names(result: SceneResult) -> tuple[str, ...]:
+    """The state names of the run (the scene's reduced layout, or the 16 of the full model)."""
+    sol = result.solution
+    return sol.state_names if sol is not None else result.scene.parts.state_names
+
+
+def _observables(sol: Solution | None) -> list[tuple[str, str]]:
+    """Names and units of the observables written for ``sol``: every observable of the full
+    model; of a reduced one, those its parts have; for a switch-model run also the stick
+    phases of its blocks."""
+    units = list(zip(OBSERVABLES, _core.OBSERVABLE_UNITS, strict=True))
+    if sol is None:
+        return units
+    if not sol.parts.is_full:
+        units = [(n, u) for n, u in units if _has(sol, n)]
+    if sol.friction == "switch" and not sol.parts.is_full:
+        # 1 while the block sticks, else 0; an absent block's would say nothing.
+        blocks = (1, 2) if sol.parts.oscillator2 else (1,)
+        units += [(f"stick{i}", "-") for i in blocks]
+    return units
+
+
+def _has(sol: Solution, name: str) -> bool:
+    """Whether the run's parts give observable ``name``."""
+    try:
+        sol.observable(name)
+    except KeyError:
+        return False
+    return True
+
+
 def _state_unit(name: str) -> str:
     unit = "rad" if name.startswith(("theta", "phi")) else "m"
     return f"{unit}/s" if name.endswith("_dot") else unit
+
+
+def _observable_values(sol: Solution, name: str) -> npt.NDArray[np.float64]:
+    """Observable ``name`` along ``sol``. The full model's data keep the regularised model's
+    formulas (``_core.quantity`` without modes), as the data format has always held them; a
+    reduced model's are those of its own law (its mode, for a switch run)."""
+    if sol.parts.is_full:
+        states = np.ascontiguousarray(sol.y.T)
+        values: npt.NDArray[np.float64] = _core.quantity(sol.params.as_array(), name, states)
+        return values
+    return sol.observable(name)
 
 
 def _write_data(result: SceneResult, out: Path) -> list[Path]:
@@ -317,17 +385,16 @@ def _write_data(result: SceneResult, out: Path) -> list[Path]:
         files += [table, sidecar]
     if scene.outputs.data and result.solution is not None:
         sol = result.solution
-        states = np.ascontiguousarray(sol.y.T)
-        params = scene.params.as_array()
+        names, units = zip(*_observables(sol), strict=True)
         npz = out / f"{scene.name}.npz"
         np.savez_compressed(
             npz,
             t=sol.t,
             y=sol.y,
-            state_names=np.array(STATE_NAMES),
-            observables=np.array([_core.quantity(params, n, states) for n in OBSERVABLES]),
-            observable_names=np.array(OBSERVABLES),
-            observable_units=np.array(_core.OBSERVABLE_UNITS),
+            state_names=np.array(sol.state_names),
+            observables=np.array([_observable_values(sol, n) for n in names]),
+            observable_names=np.array(names),
+            observable_units=np.array(units),
             metadata=np.array(json.dumps(meta)),
             **arrays,
         )

@@ -226,8 +226,12 @@ def simulate(
         L-stable Rosenbrock method of order 4 with the exact (dual-number) Jacobian, for stiff
         runs such as the ``tanh`` model's stick phases (``nfev``, ``njev``, ``nlu`` count its
         work). ``"auto"``: DOPRI5, continued by RODAS from the point where the stiffness test
-        finds it held back by stability (``solution.stats.switched_at``); for ``rtol <= 1e-9``
-        DOP853 throughout (there RODAS's order 4 would cost more steps than stiffness does).
+        finds it held back by stability (``solution.stats.switched_at``): Hairer's test on every
+        step, sharpened every 50th step (and every step once positive) by the tangent estimate
+        of ``|h lambda|`` from the exact Jacobian, which also sees stiffness that saturates
+        within a step (small ``eps``, loose ``rtol``); those probes' Jacobians are not counted
+        in ``njev``. For ``rtol <= 1e-9`` DOP853 throughout (there RODAS's order 4 would cost
+        more steps than stiffness does).
     warn_stiff : bool
         If True (default), a run of an explicit method that was held back by stiffness (at
         least 5% of its accepted steps limited by stability: ``solution.stats.stiff_spans``,
@@ -327,13 +331,9 @@ def simulate(
         "friction": friction,
         "method": method,
     }
-    # The full model keeps its own entry point; a reduced one names its present parts.
-    if model.is_full:
-        raw = _core.solve(params.as_array(), (t0, t1), y0_arr, **options)
-    else:
-        raw = _core.solve_reduced(
-            params.as_array(), list(model.present), (t0, t1), y0_arr, **options
-        )
+    # The full model runs its own right-hand side; a reduced one names its present parts.
+    parts_arg = None if model.is_full else list(model.present)
+    raw = _core.solve(params.as_array(), (t0, t1), y0_arr, **options, parts=parts_arg)
     solution = Solution(raw, params, evs, friction, parts=model)
     if raw["failure"] is not None and raise_on_failure:
         kind, t_fail = raw["failure"]

@@ -13,8 +13,9 @@
 //! * [`energy`]: mechanical energy, damper and friction powers (the energy balance);
 //! * [`observables`]: named derived quantities for output and analysis;
 //! * [`stick_slip`]: [`StickSlip`], the model as a [`crate::ode::System`];
-//! * [`switch_friction`], [`mode`]: [`SwitchFriction`], the model with exact (event-driven)
-//!   stick-slip friction instead of Eq. (3)'s `tanh`, and its discrete modes;
+//! * [`switch_friction`], [`mode`], [`switching`]: [`SwitchFriction`], the model with exact
+//!   (event-driven) stick-slip friction instead of Eq. (3)'s `tanh`, its discrete modes and the
+//!   per-block mode logic it shares with [`ReducedSwitch`];
 //! * [`parts`], [`reduced`]: models restricted to the parts a scene declares ([`Parts`]), on a
 //!   reduced state ([`Layout`]), down to the classic one-degree-of-freedom oscillator.
 //!
@@ -42,6 +43,7 @@ pub mod search;
 pub mod state;
 pub mod stick_slip;
 pub mod switch_friction;
+pub mod switching;
 
 pub use dual::Dual;
 pub use equilibrium::{refine, EquilibriumError, NewtonOptions, Stability};
@@ -64,5 +66,5 @@ pub use reduced_switch::ReducedSwitch;
 pub use rhs::{rhs, rhs_generic, rhs_given_blocks};
 pub use search::{find_equilibria, Equilibrium, SearchError, SearchOptions};
 pub use state::{state_index, N_DOF, N_STATES, STATE_NAMES};
-pub use stick_slip::{admissible, StickSlip, SINGULAR_FRACTION};
+pub use stick_slip::{admissible, bob_step_limit, StickSlip, APPROACH_FRACTION, SINGULAR_FRACTION};
 pub use switch_friction::SwitchFriction;

@@ -15,8 +15,8 @@ use super::parts::{Parts, PartsError};
 use super::reduced::{Reduced, ReducedError, ReducedModel};
 use super::reduced_switch::ReducedSwitch;
 use super::switch_friction::observable_in_mode;
-use crate::ode::{self, Direction, Event, Interrupt, Options, Output, Solution};
-use crate::simulate::{EventSpec, Friction, SimulateError};
+use crate::ode::{Event, Interrupt, Solution};
+use crate::simulate::{build_events, EventSpec, Friction, RunSpec, SimulateError};
 
 /// The part an observable needs that `parts` lacks, or `None` if it can be evaluated.
 pub fn missing_part(parts: &Parts, o: Observable) -> Option<&'static str> {
@@ -138,90 +138,50 @@ impl From<ReducedError> for ReducedRunError {
     }
 }
 
-/// Integrator events for `specs` on `model`; `mode_of` gives the switch model's current mode.
+/// Integrator events for `specs` on `model` ([`build_events`] with the reduced quantities);
+/// `mode_of` gives the switch model's current mode.
 fn events<'a>(
     model: &ReducedModel,
     specs: &[EventSpec],
     mode_of: impl Fn() -> Option<Mode> + Copy + Send + Sync + 'a,
 ) -> Result<Vec<Event<'a>>, ReducedRunError> {
     let eval = ObservableEval::new(model);
-    specs
-        .iter()
-        .enumerate()
-        .map(|(index, s)| {
-            let q = ReducedQuantity::from_name(model, &s.name)
-                .map_err(|message| ReducedRunError::Event { index, message })?;
-            if !s.level.is_finite() {
-                return Err(SimulateError::EventLevel {
-                    index,
-                    name: s.name.clone(),
-                    level: s.level,
-                }
-                .into());
-            }
-            if !(-1..=1).contains(&s.direction) {
-                return Err(SimulateError::EventDirection {
-                    index,
-                    name: s.name.clone(),
-                    direction: s.direction,
-                }
-                .into());
-            }
-            let (level, eval) = (s.level, eval.clone());
-            let g = move |_t: f64, y: &[f64]| eval.eval(q, y, mode_of()) - level;
-            Ok(Event::new(g, Direction::from_sign(s.direction), s.terminal))
-        })
-        .collect()
+    build_events(
+        specs,
+        |index, name| {
+            ReducedQuantity::from_name(model, name)
+                .map_err(|message| ReducedRunError::Event { index, message })
+        },
+        move |&q: &ReducedQuantity, y: &[f64]| eval.eval(q, y, mode_of()),
+    )
 }
 
 /// Integrates the model of `parts` (reduced state, [`crate::model::Layout`]) with parameters
-/// `params` and friction law `friction` over `t_span` from the reduced state `y0`. With
-/// [`Friction::Switch`] the solution's `modes` log holds [`Mode`] codes (absent blocks and
-/// blocks without friction stay [`BlockMode::Free`]).
+/// `params` and friction law `friction` over the span of `run` from its reduced initial state
+/// (the reduced counterpart of [`crate::simulate::simulate_run`]). With [`Friction::Switch`] the
+/// solution's `modes` log holds [`Mode`] codes (absent blocks and blocks without friction stay
+/// [`BlockMode::Free`]).
 ///
 /// Invalid input is an `Err`; a numerical failure is an `Ok` solution whose `outcome` holds it.
-#[allow(clippy::too_many_arguments)]
 pub fn simulate_reduced(
     params: &Params,
     parts: Parts,
     friction: Friction,
-    t_span: (f64, f64),
-    y0: &[f64],
-    opts: &Options,
-    output: &Output,
+    run: &RunSpec<'_>,
     specs: &[EventSpec],
-    dense_output: bool,
     interrupt: Interrupt<'_>,
 ) -> Result<Solution, ReducedRunError> {
     let solution = match friction {
         Friction::Tanh => {
             let sys = Reduced::new(*params, parts)?;
             let events = events(&sys.model, specs, || None)?;
-            ode::solve(
-                &sys,
-                t_span,
-                y0,
-                opts,
-                output,
-                &events,
-                dense_output,
-                interrupt,
-            )
+            run.solve(&sys, &events, interrupt)
         }
         Friction::Switch => {
             let sys = ReducedSwitch::new(*params, parts)?;
             let sys_ref = &sys;
             let events = events(&sys.model, specs, move || Some(sys_ref.current_mode()))?;
-            ode::solve(
-                &sys,
-                t_span,
-                y0,
-                opts,
-                output,
-                &events,
-                dense_output,
-                interrupt,
-            )
+            run.solve(&sys, &events, interrupt)
         }
     };
     solution.map_err(|e| ReducedRunError::Simulate(SimulateError::Input(e)))

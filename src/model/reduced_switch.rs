@@ -7,22 +7,20 @@
 //! [`BlockMode::Free`] (no friction force) for the whole run, so its mode never changes and is
 //! never listed as a transition.
 
-use std::sync::atomic::{AtomicU8, Ordering};
-
 use super::dual::Dual;
-use super::forces::kinetic_friction;
 use super::mode::{BlockMode, Mode};
 use super::params::Params;
 use super::parts::Parts;
 use super::real::Real;
 use super::reduced::{dual_jacobian, BlockTerms, DualRhs, ReducedError, ReducedModel};
+use super::switching::{
+    friction_in_mode, initial_mode, mode_after_switch, mode_at_rest, switching_functions, ModeCell,
+    SWITCHES_PER_BLOCK,
+};
 use crate::ode::System;
 
-/// Switching functions per block with friction.
-const SWITCHES_PER_BLOCK: usize = 3;
-
 /// A [`ReducedModel`] with event-driven stick-slip friction. Each run needs its own value:
-/// [`System::start`] resets the mode (kept in an atomic cell for the reasons given at
+/// [`System::start`] resets the mode (kept in a [`ModeCell`], as in
 /// [`crate::model::SwitchFriction`]).
 #[derive(Debug)]
 pub struct ReducedSwitch {
@@ -31,7 +29,7 @@ pub struct ReducedSwitch {
     /// Blocks with friction, in order: block `friction_sides[k]` owns switching functions
     /// `3k .. 3k + 3`.
     friction_sides: Vec<usize>,
-    mode: AtomicU8,
+    mode: ModeCell,
 }
 
 impl ReducedSwitch {
@@ -44,32 +42,28 @@ impl ReducedSwitch {
     pub fn new(params: Params, parts: Parts) -> Result<Self, ReducedError> {
         let model = ReducedModel::new(params, parts)?;
         let friction_sides: Vec<usize> = (0..2).filter(|&i| model.sides[i].friction).collect();
-        let sys = Self {
-            model,
-            friction_sides,
-            mode: AtomicU8::new(0),
-        };
         let initial = [0, 1].map(|i| {
-            if sys.model.sides[i].friction {
+            if model.sides[i].friction {
                 BlockMode::SlipForward
             } else {
                 BlockMode::Free
             }
         });
-        sys.set_mode(Mode(initial));
-        Ok(sys)
+        Ok(Self {
+            model,
+            friction_sides,
+            mode: ModeCell::new(Mode(initial)),
+        })
     }
 
     /// The current modes of both blocks.
     pub fn current_mode(&self) -> Mode {
-        Mode::from_code(u64::from(self.mode.load(Ordering::Relaxed)))
-            .unwrap_or(Mode([BlockMode::Free, BlockMode::Free]))
+        self.mode.get()
     }
 
     /// Sets the modes of both blocks.
     pub fn set_mode(&self, mode: Mode) {
-        // Codes are below 16 (Mode::code).
-        self.mode.store(mode.code() as u8, Ordering::Relaxed);
+        self.mode.set(mode);
     }
 
     /// The block terms of block `i` at `y` (f64).
@@ -77,29 +71,10 @@ impl ReducedSwitch {
         self.model.block_terms(i, y, self.model.coupling(y))
     }
 
-    /// Mode at `v_rel = 0`: stick strictly inside the friction cone, else slip towards the
-    /// needed force (as [`crate::model::switch_friction::at_rest`]).
+    /// Mode of block `i` at `v_rel = 0` ([`mode_at_rest`] with its terms).
     fn at_rest(&self, i: usize, y: &[f64]) -> BlockMode {
         let f = self.terms(i, y);
-        let limit = self.model.sides[i].mu_st * f.normal;
-        let required = -f.horizontal;
-        if required.abs() < limit {
-            BlockMode::Stick
-        } else if required >= 0.0 {
-            BlockMode::SlipForward
-        } else {
-            BlockMode::SlipBackward
-        }
-    }
-
-    fn in_contact(&self, i: usize, y: &[f64], v_rel: f64) -> BlockMode {
-        if v_rel > 0.0 {
-            BlockMode::SlipForward
-        } else if v_rel < 0.0 {
-            BlockMode::SlipBackward
-        } else {
-            self.at_rest(i, y)
-        }
+        mode_at_rest(f.normal, f.horizontal, self.model.sides[i].mu_st)
     }
 
     /// The friction force on block `i` in mode `m` (zero for a block without friction, which
@@ -123,17 +98,12 @@ impl ReducedSwitch {
     }
 }
 
-/// Friction force on block `i` in mode `m` given its terms (as
-/// [`crate::model::switch_friction`]): `s mu_k N` in slip, `-H_i` in stick, zero when free.
+/// Friction force on block `i` in mode `m` given its terms ([`friction_in_mode`] with the
+/// block's law).
 #[inline]
 fn block_friction<T: Real>(model: &ReducedModel, i: usize, m: BlockMode, f: &BlockTerms<T>) -> T {
     let s = &model.sides[i];
-    match m {
-        BlockMode::SlipForward => kinetic_friction(f.normal, f.v_rel, s.mu_st, s.delta),
-        BlockMode::SlipBackward => -kinetic_friction(f.normal, -f.v_rel, s.mu_st, s.delta),
-        BlockMode::Stick => -f.horizontal,
-        BlockMode::Free => T::constant(0.0),
-    }
+    friction_in_mode(m, f.normal, f.horizontal, f.v_rel, s.mu_st, s.delta)
 }
 
 struct ModeRhs<'a>(&'a ReducedSwitch, Mode);
@@ -160,20 +130,17 @@ impl System for ReducedSwitch {
     fn switches(&self, _t: f64, y: &[f64], out: &mut [f64]) {
         let mode = self.current_mode();
         let coupling = self.model.coupling(y);
-        for (k, &i) in self.friction_sides.iter().enumerate() {
+        let blocks = out.chunks_exact_mut(SWITCHES_PER_BLOCK);
+        for (o, &i) in blocks.zip(&self.friction_sides) {
             let f = self.model.block_terms(i, y, coupling);
-            let limit = self.model.sides[i].mu_st * f.normal;
-            let required = -f.horizontal;
-            let (g1, g2) = match mode.0[i] {
-                BlockMode::SlipForward => (f.v_rel, 1.0),
-                BlockMode::SlipBackward => (-f.v_rel, 1.0),
-                BlockMode::Stick => (limit - required, limit + required),
-                BlockMode::Free => (1.0, 1.0),
-            };
-            let o = &mut out[SWITCHES_PER_BLOCK * k..SWITCHES_PER_BLOCK * (k + 1)];
-            o[0] = f.normal;
-            o[1] = g1;
-            o[2] = g2;
+            let mu_st = self.model.sides[i].mu_st;
+            o.copy_from_slice(&switching_functions(
+                mode.0[i],
+                f.normal,
+                f.horizontal,
+                f.v_rel,
+                mu_st,
+            ));
         }
     }
 
@@ -183,11 +150,7 @@ impl System for ReducedSwitch {
         let mut mode = Mode([BlockMode::Free, BlockMode::Free]);
         for &i in &self.friction_sides {
             let f = self.terms(i, y);
-            mode.0[i] = if f.normal <= 0.0 {
-                BlockMode::Free
-            } else {
-                self.in_contact(i, y, f.v_rel)
-            };
+            mode.0[i] = initial_mode(f.normal, f.v_rel, || self.at_rest(i, y));
         }
         self.set_mode(mode);
     }
@@ -197,23 +160,9 @@ impl System for ReducedSwitch {
         let Some(&i) = self.friction_sides.get(k) else {
             return;
         };
-        let x_dot = self.model.sides[i].x_dot;
-        let v_dr = self.model.params.v_dr;
+        let (x_dot, v_dr) = (self.model.sides[i].x_dot, self.model.params.v_dr);
         let mut mode = self.current_mode();
-        let old = mode.0[i];
-        let new = match (j, old) {
-            (0, BlockMode::Free) if sign > 0 => self.in_contact(i, y, v_dr - y[x_dot]),
-            (0, BlockMode::Free) => old,
-            (0, _) if sign < 0 => BlockMode::Free,
-            (1, BlockMode::SlipForward | BlockMode::SlipBackward) if sign < 0 => {
-                // On the surface v_rel = 0 exactly, whatever follows (see switch_friction).
-                y[x_dot] = v_dr;
-                self.at_rest(i, y)
-            }
-            (1 | 2, BlockMode::Stick) if sign < 0 => self.at_rest(i, y),
-            _ => old,
-        };
-        mode.0[i] = new;
+        mode.0[i] = mode_after_switch(j, sign, mode.0[i], y, x_dot, v_dr, |y| self.at_rest(i, y));
         self.set_mode(mode);
     }
 

@@ -10,8 +10,9 @@
 use super::forces::{normal_forces, normal_forces_with_rates};
 use super::jacobian::jacobian;
 use super::params::{ParamError, Params};
+use super::real::Real;
 use super::rhs::rhs;
-use super::state::{DX1, DX2, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
+use super::state::{DX1, DX2, N_DOF, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
 use crate::ode::System;
 
 /// Relative threshold below which a pendulum length `l_i0 + dx_i` (relative to `l_i0`) or a
@@ -101,9 +102,65 @@ impl System for StickSlip {
         true
     }
 
+    /// No step may carry a bob more than [`APPROACH_FRACTION`] of the way to its repelling
+    /// body ([`bob_step_limit`]).
+    fn max_step_hint(&self, _t: f64, y: &[f64], h: f64) -> f64 {
+        bob_step_limit(&self.params, y, h)
+    }
+
     fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
         admissible(&self.params, y)
     }
+}
+
+/// Fraction of its distance to the repelling body that a bob may cover in one step.
+pub const APPROACH_FRACTION: f64 = 0.5;
+
+/// The longest step that keeps each bob approaching its repelling body from covering more than
+/// [`APPROACH_FRACTION`] of its distance `r_i` to it (Eq. (5)) at its present rate of approach;
+/// infinite where no repelling body acts, a bob recedes, or the proposed step `h` is safe.
+///
+/// The error estimate alone does not see the body: a bob shot at it at 100 m/s crosses the
+/// 1e-6 m around it within one step of the size the smooth approach allows, and the force
+/// `kappa / r^2` that would stop it or end the run is never sampled. With this limit the steps
+/// shrink geometrically on the approach. Far from the bodies (every step of the paper's cases)
+/// a bound without trigonometry settles it: the distance is at least `|D - rho|` (`D` the
+/// distance from the pivot to the body) and the speed at most `|x'| + |dx'| + rho |phi'|`
+/// (triangle inequalities), so a step with `speed |h| <= APPROACH_FRACTION |D - rho|` is safe.
+/// Only a receding or passing bob is not limited, so that a state blowing up away from the
+/// body ends in its overflow instead of crawling towards it.
+pub fn bob_step_limit(p: &Params, y: &[f64], h: f64) -> f64 {
+    let bobs = [
+        (p.kappa1, X1, PHI1, DX1, p.l10, p.L1),
+        (p.kappa2, X2, PHI2, DX2, p.l20, p.L2),
+    ];
+    let mut limit = f64::INFINITY;
+    for (kappa, x, phi, dx, l0, depth) in bobs {
+        if kappa == 0.0 {
+            continue;
+        }
+        let rho = l0 + y[dx];
+        let (x_dot, rho_dot, phi_dot) = (y[x + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
+        let speed = x_dot.abs() + rho_dot.abs() + rho.abs() * phi_dot.abs();
+        let r_low = ((y[x] * y[x] + depth * depth).sqrt() - rho).abs();
+        // Safe (or a NaN state, which check_state reports): no limit from this bob.
+        let reach = speed * h.abs();
+        if reach <= APPROACH_FRACTION * r_low || reach.is_nan() {
+            continue;
+        }
+        let (sin, cos) = Real::sin_cos(y[phi]);
+        let (rx, ry) = (y[x] + rho * sin, depth - rho * cos);
+        let (vx, vy) = (
+            x_dot + rho_dot * sin + rho * cos * phi_dot,
+            -rho_dot * cos + rho * sin * phi_dot,
+        );
+        let r = rx.hypot(ry);
+        let approach = -(rx * vx + ry * vy) / r;
+        if approach > 0.0 {
+            limit = limit.min(APPROACH_FRACTION * r / approach);
+        }
+    }
+    limit
 }
 
 /// Whether `y` is a state where Eq. (1)-(5) are defined, whatever the friction law: finite, both

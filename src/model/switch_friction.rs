@@ -36,37 +36,34 @@
 //! `|v_rel|` grow from there; contact changes use the hysteresis "lose at `N <= 0`, regain at
 //! `N >= 0`". None of these can be re-detected at the restart point.
 
-use std::sync::atomic::{AtomicU8, Ordering};
-
 use super::dual::Dual;
 use super::energy;
-use super::forces::{block_loads, kinetic_friction, BlockLoad, Forces};
+use super::forces::{block_loads, BlockLoad, Forces};
 use super::mode::{BlockMode, Mode};
 use super::observables::Observable;
 use super::params::{ParamError, Params};
 use super::real::Real;
 use super::rhs::rhs_given_blocks;
 use super::state::{N_STATES, X1_DOT, X2_DOT};
-use super::stick_slip::admissible;
+use super::stick_slip::{admissible, bob_step_limit};
+use super::switching::{
+    friction_in_mode, initial_mode, mode_after_switch, mode_at_rest, switching_functions, ModeCell,
+    SWITCHES_PER_BLOCK,
+};
 use crate::ode::System;
-
-/// Switching functions per block (see the module docs).
-const SWITCHES_PER_BLOCK: usize = 3;
 
 /// Index of each block's velocity in the state.
 const X_DOT: [usize; 2] = [X1_DOT, X2_DOT];
 
 /// The model of Eq. (1)-(5) with exact, event-driven stick-slip friction.
 ///
-/// The modes of both blocks live in an atomic cell: the integrator takes the system by shared
-/// reference, and named events read the mode (a friction force depends on it) from closures
-/// that must be `Send + Sync`, which a `Cell` is not. The run is single-threaded, so relaxed
-/// ordering suffices. Each run needs its own value: [`System::start`] resets the mode.
+/// The modes of both blocks live in a [`ModeCell`], read by the right-hand side and by named
+/// events. Each run needs its own value: [`System::start`] resets the mode.
 #[derive(Debug)]
 pub struct SwitchFriction {
     /// The model parameters (`eps` is not used). Construct through [`SwitchFriction::new`].
     pub params: Params,
-    mode: AtomicU8,
+    mode: ModeCell,
 }
 
 impl SwitchFriction {
@@ -80,21 +77,18 @@ impl SwitchFriction {
         params.validate()?;
         Ok(Self {
             params,
-            mode: AtomicU8::new(0),
+            mode: ModeCell::new(Mode([BlockMode::SlipForward, BlockMode::SlipForward])),
         })
     }
 
     /// The current modes of both blocks.
     pub fn current_mode(&self) -> Mode {
-        // Only `set_mode` writes the cell, always a valid code.
-        Mode::from_code(u64::from(self.mode.load(Ordering::Relaxed)))
-            .unwrap_or(Mode([BlockMode::SlipForward, BlockMode::SlipForward]))
+        self.mode.get()
     }
 
     /// Sets the modes of both blocks (the integrator does this through the hybrid hooks).
     pub fn set_mode(&self, mode: Mode) {
-        // Codes are below 16 (Mode::code).
-        self.mode.store(mode.code() as u8, Ordering::Relaxed);
+        self.mode.set(mode);
     }
 
     /// An observable at state `y` in the current mode (see [`observable_in_mode`]).
@@ -113,7 +107,8 @@ fn friction_law(p: &Params, block: usize) -> (f64, f64) {
 }
 
 /// Friction force on block `block` (0 or 1) in mode `m`, given its normal force `N`, the
-/// non-friction horizontal force `H` on it and `v_rel`.
+/// non-friction horizontal force `H` on it and `v_rel` ([`friction_in_mode`] with the block's
+/// law).
 #[inline]
 fn block_friction<T: Real>(
     p: &Params,
@@ -124,15 +119,7 @@ fn block_friction<T: Real>(
     v_rel: T,
 ) -> T {
     let (mu_st, delta) = friction_law(p, block);
-    // With the sign s fixed by the mode, `s v_rel` is |v_rel| in the valid mode and smooth where
-    // the last stages of a step overshoot the surface v_rel = 0.
-    match m {
-        BlockMode::SlipForward => kinetic_friction(normal, v_rel, mu_st, delta),
-        BlockMode::SlipBackward => -kinetic_friction(normal, -v_rel, mu_st, delta),
-        // The force that holds x_i'' = 0 (Eq. (1) with the block's acceleration zero).
-        BlockMode::Stick => -horizontal,
-        BlockMode::Free => T::constant(0.0),
-    }
+    friction_in_mode(m, normal, horizontal, v_rel, mu_st, delta)
 }
 
 /// The right-hand side of Eq. (1) with the friction of mode `mode`, for any scalar type
@@ -179,35 +166,12 @@ pub fn observable_in_mode(o: Observable, p: &Params, y: &[f64], mode: Mode) -> f
     }
 }
 
-/// The mode of block `block` at a state with `v_rel = 0`: stick strictly inside the friction
-/// cone `|F_req| < mu_st N`, otherwise slip in the direction of `F_req` (the friction that would
-/// be needed is more than the contact can give, so the block leaves the belt's speed on the
-/// side where kinetic friction pulls; on the cone's boundary too, so that stick never starts on
-/// a zero of its own switching functions).
+/// The mode of block `block` at a state with `v_rel = 0` ([`mode_at_rest`] with its loads):
+/// stick strictly inside the friction cone `|F_req| < mu_st N`, otherwise slip in the direction
+/// of `F_req`.
 pub fn at_rest(p: &Params, y: &[f64], block: usize) -> BlockMode {
     let load = block_loads(p, y)[block];
-    let (mu_st, _) = friction_law(p, block);
-    let limit = mu_st * load.normal;
-    let required = -load.horizontal;
-    if required.abs() < limit {
-        BlockMode::Stick
-    } else if required >= 0.0 {
-        BlockMode::SlipForward
-    } else {
-        BlockMode::SlipBackward
-    }
-}
-
-/// The mode of a block in contact with the belt at velocity `v_rel`: slip in its direction, or
-/// [`at_rest`] when it is exactly zero.
-fn in_contact(p: &Params, y: &[f64], block: usize, v_rel: f64) -> BlockMode {
-    if v_rel > 0.0 {
-        BlockMode::SlipForward
-    } else if v_rel < 0.0 {
-        BlockMode::SlipBackward
-    } else {
-        at_rest(p, y, block)
-    }
+    mode_at_rest(load.normal, load.horizontal, friction_law(p, block).0)
 }
 
 impl System for SwitchFriction {
@@ -227,22 +191,17 @@ impl System for SwitchFriction {
         let p = &self.params;
         let mode = self.current_mode();
         let loads = block_loads(p, y);
-        for b in 0..2 {
-            let load = loads[b];
+        for (b, o) in out.chunks_exact_mut(SWITCHES_PER_BLOCK).take(2).enumerate() {
             let v_rel = p.v_dr - y[X_DOT[b]];
             let (mu_st, _) = friction_law(p, b);
-            let limit = mu_st * load.normal;
-            let required = -load.horizontal;
-            let (g1, g2) = match mode.0[b] {
-                BlockMode::SlipForward => (v_rel, 1.0),
-                BlockMode::SlipBackward => (-v_rel, 1.0),
-                BlockMode::Stick => (limit - required, limit + required),
-                BlockMode::Free => (1.0, 1.0),
-            };
-            let o = &mut out[SWITCHES_PER_BLOCK * b..SWITCHES_PER_BLOCK * (b + 1)];
-            o[0] = load.normal;
-            o[1] = g1;
-            o[2] = g2;
+            let g = switching_functions(
+                mode.0[b],
+                loads[b].normal,
+                loads[b].horizontal,
+                v_rel,
+                mu_st,
+            );
+            o.copy_from_slice(&g);
         }
     }
 
@@ -252,13 +211,8 @@ impl System for SwitchFriction {
     fn start(&self, _t: f64, y: &mut [f64]) {
         let p = &self.params;
         let loads = block_loads(p, y);
-        let mode = [0, 1].map(|b| {
-            if loads[b].normal <= 0.0 {
-                BlockMode::Free
-            } else {
-                in_contact(p, y, b, p.v_dr - y[X_DOT[b]])
-            }
-        });
+        let mode = [0, 1]
+            .map(|b| initial_mode(loads[b].normal, p.v_dr - y[X_DOT[b]], || at_rest(p, y, b)));
         self.set_mode(Mode(mode));
     }
 
@@ -266,24 +220,9 @@ impl System for SwitchFriction {
         let p = &self.params;
         let (b, j) = (index / SWITCHES_PER_BLOCK, index % SWITCHES_PER_BLOCK);
         let mut mode = self.current_mode();
-        let old = mode.0[b];
-        // Only a function falling to zero ends its mode; a rising one is a function that started
-        // on the far side and has come back (the mode was right all along). Free mode's N rises
-        // on contact regain.
-        let new = match (j, old) {
-            (0, BlockMode::Free) if sign > 0 => in_contact(p, y, b, p.v_dr - y[X_DOT[b]]),
-            (0, BlockMode::Free) => old,
-            (0, _) if sign < 0 => BlockMode::Free,
-            (1, BlockMode::SlipForward | BlockMode::SlipBackward) if sign < 0 => {
-                // v_rel = 0 was crossed a hair ago: put the state on the surface, so that
-                // whatever follows starts exactly there (stick holds it; slip leaves it).
-                y[X_DOT[b]] = p.v_dr;
-                at_rest(p, y, b)
-            }
-            (1 | 2, BlockMode::Stick) if sign < 0 => at_rest(p, y, b),
-            _ => old,
-        };
-        mode.0[b] = new;
+        mode.0[b] = mode_after_switch(j, sign, mode.0[b], y, X_DOT[b], p.v_dr, |y| {
+            at_rest(p, y, b)
+        });
         self.set_mode(mode);
     }
 
@@ -307,6 +246,11 @@ impl System for SwitchFriction {
     fn time_derivative(&self, _t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
         dfdt.fill(0.0);
         true
+    }
+
+    /// The bob step limit of the `tanh` model: the geometry does not depend on friction.
+    fn max_step_hint(&self, _t: f64, y: &[f64], h: f64) -> f64 {
+        bob_step_limit(&self.params, y, h)
     }
 
     fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {

@@ -205,7 +205,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         };
         self.events.eval_all(self.t, &self.y, &mut self.g_prev);
         self.switches_here(m.f0());
-        Ok(h)
+        Ok(self.capped(h))
     }
 
     /// The step loop with method `m` from the current point and first step `h`. With
@@ -310,14 +310,21 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             if self.stats.n_accepted % INTERRUPT_EVERY == 0 && interrupt() {
                 return Phase::Done(self.fail(FailureKind::Interrupted));
             }
-            h = if h_next.abs() > self.h_max {
-                self.h_max * self.dir
-            } else {
-                h_next
-            };
+            h = self.capped(h_next);
             if go_stiff {
                 return Phase::Stiff { h };
             }
+        }
+    }
+
+    /// The proposed step `h` within `max_step` and the system's [`System::max_step_hint`] at
+    /// the current point.
+    fn capped(&self, h: f64) -> f64 {
+        let cap = self.h_max.min(self.sys.max_step_hint(self.t, &self.y, h));
+        if h.abs() > cap {
+            cap * self.dir
+        } else {
+            h
         }
     }
 

@@ -37,6 +37,14 @@ impl StepWork {
 ///
 /// On entry `work.k[0] = f(t, y)`; on exit `work.y_new` is the order-5 solution and
 /// `work.k[6] = f(t + h, y_new)`, which the next step reuses as its `k[0]`. Six evaluations.
+///
+/// Each stage argument is `y + h * (a_s1 k_1 + ... )` written out for its number of terms, as
+/// `dopri5.f` writes its stages: the sum for each component in registers, left to right, then
+/// scaled by `h` (the single-term second stage as `(h a_21) k_1`), so that the accept/reject
+/// decisions, which in stability-limited runs sit at the edge of `err = 1`, are taken exactly
+/// as by the reference code and step counts can be compared with it. A fixed number of terms
+/// per stage leaves loops without branches or bounds checks, which the compiler unrolls and
+/// vectorises; the FSAL row skips its zero weight `b_2` as `dopri5.f` does.
 pub fn rk_step<S: System + ?Sized>(
     sys: &S,
     tab: &Tableau,
@@ -45,86 +53,63 @@ pub fn rk_step<S: System + ?Sized>(
     h: f64,
     work: &mut StepWork,
 ) {
+    let n = y.len();
     let StepWork {
         k, y_stage, y_new, ..
     } = work;
-    for s in 1..N_STAGES - 1 {
-        stage_state(&tab.a[s], y, h, k, s, y_stage);
-        sys.rhs(t + tab.c[s] * h, y_stage, &mut k[s]);
+    let a = &tab.a;
+    {
+        let (out, k0, ha) = (&mut y_stage[..n], &k[0][..n], h * a[1][0]);
+        for ((o, yi), kv) in out.iter_mut().zip(y).zip(k0) {
+            *o = yi + ha * kv;
+        }
     }
+    sys.rhs(t + tab.c[1] * h, y_stage, &mut k[1]);
+    stage::<2>(y, h, [a[2][0], a[2][1]], [&k[0], &k[1]], y_stage);
+    sys.rhs(t + tab.c[2] * h, y_stage, &mut k[2]);
+    stage::<3>(y, h, row(&a[3]), [&k[0], &k[1], &k[2]], y_stage);
+    sys.rhs(t + tab.c[3] * h, y_stage, &mut k[3]);
+    stage::<4>(y, h, row(&a[4]), [&k[0], &k[1], &k[2], &k[3]], y_stage);
+    sys.rhs(t + tab.c[4] * h, y_stage, &mut k[4]);
+    let k5 = [&k[0], &k[1], &k[2], &k[3], &k[4]];
+    stage::<5>(y, h, row(&a[5]), k5, y_stage);
+    sys.rhs(t + tab.c[5] * h, y_stage, &mut k[5]);
     // The last row of `a` is `b` (FSAL): the final stage argument is the new solution.
-    stage_state(&tab.a[N_STAGES - 1], y, h, k, N_STAGES - 1, y_new);
+    let b = &a[N_STAGES - 1];
+    if b[1] == 0.0 {
+        let w = [b[0], b[2], b[3], b[4], b[5]];
+        stage::<5>(y, h, w, [&k[0], &k[2], &k[3], &k[4], &k[5]], y_new);
+    } else {
+        let k6 = [&k[0], &k[1], &k[2], &k[3], &k[4], &k[5]];
+        stage::<6>(y, h, row(b), k6, y_new);
+    }
     sys.rhs(t + h, y_new, &mut k[N_STAGES - 1]);
 }
 
-/// `out = y + h * (sum_{j < s} a_j k_j)`, skipping zero coefficients.
-///
-/// The order of the floating-point operations is that of `dopri5.f` (sum the weighted stages
-/// first, left to right, then scale by `h`; the single-term second stage as `(h a_21) k_1`), so
-/// that the accept/reject decisions, which in stability-limited runs sit at the edge of
-/// `err = 1`, are taken exactly as by the reference code and step counts can be compared with
-/// it.
-#[inline]
-fn stage_state(a: &[f64; N_STAGES], y: &[f64], h: f64, k: &[Vec<f64>], s: usize, out: &mut [f64]) {
-    let n = y.len();
-    let out = &mut out[..n];
-    if s == 1 {
-        let ha = h * a[0];
-        for ((o, yi), k0) in out.iter_mut().zip(y).zip(&k[0][..n]) {
-            *o = yi + ha * k0;
-        }
-        return;
-    }
-    weighted_sum(&a[..s], k, out);
-    for (o, yi) in out.iter_mut().zip(y) {
-        *o = yi + h * *o;
-    }
-}
-
-/// `out = sum_j w_j k_j` over the non-zero weights, added left to right in `j` (zero if every
-/// weight is zero).
-///
-/// The non-zero terms are gathered first and summed by [`sum_of`] for their number, a constant
-/// there: one pass over the components with every term's load, multiply and add in registers,
-/// no branch and no bounds check inside, which the compiler unrolls and vectorises.
-#[inline]
-fn weighted_sum(w: &[f64], k: &[Vec<f64>], out: &mut [f64]) {
-    let n = out.len();
-    let mut ws = [0.0; N_STAGES];
-    let mut ks: [&[f64]; N_STAGES] = [&[]; N_STAGES];
-    let mut m = 0;
-    for (wj, kj) in w.iter().zip(k) {
-        if *wj != 0.0 {
-            ws[m] = *wj;
-            ks[m] = &kj[..n];
-            m += 1;
-        }
-    }
-    match m {
-        0 => out.fill(0.0),
-        1 => sum_of::<1>(&ws, &ks, out),
-        2 => sum_of::<2>(&ws, &ks, out),
-        3 => sum_of::<3>(&ws, &ks, out),
-        4 => sum_of::<4>(&ws, &ks, out),
-        5 => sum_of::<5>(&ws, &ks, out),
-        6 => sum_of::<6>(&ws, &ks, out),
-        _ => sum_of::<7>(&ws, &ks, out),
-    }
-}
-
-/// `out[i] = w_0 k_0[i] + w_1 k_1[i] + ... + w_{M-1} k_{M-1}[i]`, left to right; every `k_j`
-/// has the length of `out`.
+/// The first `M` coefficients of a row of `a`.
 #[inline(always)]
-fn sum_of<const M: usize>(w: &[f64; N_STAGES], k: &[&[f64]; N_STAGES], out: &mut [f64]) {
-    let n = out.len();
-    let k: [&[f64]; M] = std::array::from_fn(|j| &k[j][..n]);
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut acc = w[0] * k[0][i];
-        for j in 1..M {
-            acc += w[j] * k[j][i];
-        }
-        *o = acc;
+fn row<const M: usize>(a: &[f64; N_STAGES]) -> [f64; M] {
+    std::array::from_fn(|j| a[j])
+}
+
+/// `out = y + h * (w_0 k_0 + w_1 k_1 + ... + w_{M-1} k_{M-1})`, the sum left to right.
+#[inline(always)]
+fn stage<const M: usize>(y: &[f64], h: f64, w: [f64; M], k: [&Vec<f64>; M], out: &mut [f64]) {
+    let n = y.len();
+    let k: [&[f64]; M] = k.map(|kj| &kj[..n]);
+    for (i, (o, yi)) in out[..n].iter_mut().zip(y).enumerate() {
+        *o = yi + h * sum_at(&w, &k, i);
     }
+}
+
+/// `w_0 k_0[i] + w_1 k_1[i] + ...`, left to right.
+#[inline(always)]
+fn sum_at<const M: usize>(w: &[f64; M], k: &[&[f64]; M], i: usize) -> f64 {
+    let mut acc = w[0] * k[0][i];
+    for j in 1..M {
+        acc += w[j] * k[j][i];
+    }
+    acc
 }
 
 /// Componentwise tolerances, expanded once to the dimension so the norm has no branches.
@@ -159,7 +144,23 @@ impl Tolerances {
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
     let StepWork { k, y_new, err, .. } = work;
-    weighted_sum(&tab.e, k, &mut err[..n]);
+    let e = &tab.e;
+    // `dopri5.f`'s sum E1 K1 + E3 K3 + ... + E7 K7, skipping its zero weight E2.
+    if e[1] == 0.0 {
+        let (w, kk) = (
+            [e[0], e[2], e[3], e[4], e[5], e[6]],
+            [&k[0], &k[2], &k[3], &k[4], &k[5], &k[6]],
+        );
+        let kk: [&[f64]; 6] = kk.map(|kj| &kj[..n]);
+        for (i, o) in err[..n].iter_mut().enumerate() {
+            *o = sum_at(&w, &kk, i);
+        }
+    } else {
+        let kk: [&[f64]; N_STAGES] = std::array::from_fn(|j| &k[j][..n]);
+        for (i, o) in err[..n].iter_mut().enumerate() {
+            *o = sum_at(e, &kk, i);
+        }
+    }
     let (y_new, rtol, atol) = (&y_new[..n], &tol.rtol[..n], &tol.atol[..n]);
     let mut sum = 0.0;
     // A component that overflowed would pass the test (err_i / inf = 0): not finite.

@@ -98,3 +98,37 @@ pub fn h_lambda(h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: 
         0.0
     }
 }
+
+/// Power iterations of [`tangent_h_lambda`].
+const POWER_ITERATIONS: usize = 4;
+
+/// The tangent form of Hairer's estimate: `|h| |J v| / |v|` with the exact Jacobian `jac`
+/// (row-major `n x n`) after [`POWER_ITERATIONS`] power iterations from `v` (overwritten; `w` is
+/// scratch of the same length). `v` should be a difference of two derivatives of the step (for
+/// DOPRI5 `f(t + h, y_new) - f(t, y)`), rich in the stiff directions as Hairer's stage
+/// difference is.
+///
+/// Hairer's quotient `|f(y_new) - f(y_stage)| / |y_new - y_stage|` is a secant slope (HNW II,
+/// Sec. IV.2). Where the stiff term saturates between the two points, as `tanh(v / eps)` does once
+/// the explicit method's chatter in a stick phase is wider than `eps`, the secant is far below the
+/// tangent: on the paper's Fig. 11 case at `eps = 1e-8`, DOPRI5 runs at `h |lambda| = 18` by the
+/// exact Jacobian while the secant estimate stays below 3.25, and at `eps = 1e-4`, `rtol = 1e-3`
+/// half of its steps are beyond 3.25 while the secant test stays silent for 3.4 s. The tangent
+/// sees the slope at the step's end. Returns `None` if `v` is zero or not finite.
+pub fn tangent_h_lambda(h: f64, jac: &[f64], v: &mut [f64], w: &mut [f64]) -> Option<f64> {
+    let n = v.len();
+    let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let mut rho = 0.0;
+    for _ in 0..POWER_ITERATIONS {
+        let nv = norm(v);
+        if !(nv > 0.0 && nv.is_finite()) {
+            return None;
+        }
+        for (wi, row) in w.iter_mut().zip(jac.chunks_exact(n)) {
+            *wi = row.iter().zip(v.iter()).map(|(a, b)| a * b).sum::<f64>() / nv;
+        }
+        rho = norm(w);
+        v.copy_from_slice(w);
+    }
+    rho.is_finite().then_some(h.abs() * rho)
+}

@@ -77,6 +77,17 @@ pub trait System {
         false
     }
 
+    /// The largest step the system admits from `(t, y)`, whatever the error estimate says,
+    /// given the step `h` the controller proposes (default: no limit). For a system with a
+    /// singularity that a step could jump over unseen: the paper's bob shot at its repelling
+    /// body passes through it when a step is longer than the approach, since the force
+    /// `kappa / r^2` is never sampled near the body. Anything at least `|h|` means "no limit"
+    /// (so a system may skip exact work when a cheap bound already allows `h`). The driver
+    /// applies it to the first step and after every accepted step.
+    fn max_step_hint(&self, _t: f64, _y: &[f64], _h: f64) -> f64 {
+        f64::INFINITY
+    }
+
     /// Checks that `(t, y)` is an admissible state, one where `f` is defined.
     ///
     /// Returns a message describing the singularity (for example a pendulum spring of zero
@@ -125,6 +136,9 @@ impl<S: System + ?Sized> System for &S {
     }
     fn time_derivative(&self, t: f64, y: &[f64], dfdt: &mut [f64]) -> bool {
         (**self).time_derivative(t, y, dfdt)
+    }
+    fn max_step_hint(&self, t: f64, y: &[f64], h: f64) -> f64 {
+        (**self).max_step_hint(t, y, h)
     }
     fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
         (**self).check_state(t, y)

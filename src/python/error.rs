@@ -7,7 +7,9 @@ use pyo3::import_exception;
 use pyo3::PyErr;
 
 use crate::analysis::AnalysisError;
-use crate::model::{EquilibriumError, ParamError, SearchError};
+use crate::model::{
+    EquilibriumError, ParamError, PartsError, ReducedError, ReducedRunError, SearchError,
+};
 use crate::ode::{FailureKind, InputError};
 use crate::simulate::SimulateError;
 use crate::sweep::SweepError;
@@ -41,6 +43,35 @@ pub enum BindingError {
     Sweep(SweepError),
     /// From a dynamics analysis (Lyapunov exponents, shooting, ...).
     Analysis(AnalysisError),
+    /// An inconsistent set of parts of a reduced model.
+    Parts(PartsError),
+    /// An event naming a quantity the reduced model does not have: the message.
+    Event(String),
+}
+
+impl From<PartsError> for BindingError {
+    fn from(e: PartsError) -> Self {
+        Self::Parts(e)
+    }
+}
+
+impl From<ReducedError> for BindingError {
+    fn from(e: ReducedError) -> Self {
+        match e {
+            ReducedError::Param(p) => p.into(),
+            ReducedError::Parts(p) => Self::Parts(p),
+        }
+    }
+}
+
+impl From<ReducedRunError> for BindingError {
+    fn from(e: ReducedRunError) -> Self {
+        match e {
+            ReducedRunError::Simulate(s) => Self::Core(s),
+            ReducedRunError::Parts(p) => Self::Parts(p),
+            ReducedRunError::Event { .. } => Self::Event(e.to_string()),
+        }
+    }
 }
 
 impl From<AnalysisError> for BindingError {
@@ -104,6 +135,8 @@ impl From<BindingError> for PyErr {
                 }
             }
             BindingError::Option(field, msg) => OptionError::new_err((msg, field)),
+            BindingError::Parts(e) => OptionError::new_err((e.to_string(), "parts")),
+            BindingError::Event(msg) => EventError::new_err((msg, "events")),
             BindingError::Analysis(e) => {
                 let msg = e.to_string();
                 match e {

@@ -23,7 +23,7 @@ mod _core {
     use super::equilibrium::{fixed_point_near_py, fixed_points_py, jacobian_py};
     #[pymodule_export]
     use super::reduced::{
-        reduced_quantity_py, reduced_rhs_py, reduced_state_names_py, solve_reduced_py, time_rhs_py,
+        reduced_quantity_py, reduced_rhs_py, reduced_state_names_py, time_rhs_py,
     };
     #[pymodule_export]
     use super::solve::{quantity_py, rhs_py, solve_py, validate_params_py};

@@ -1,42 +1,25 @@
 //! Binding of the reduced models (`crate::model::parts`, `crate::model::reduced`): state names
-//! of a set of parts, the reduced right-hand side, quantities along a trajectory and the run.
-//! Parts cross the boundary as the list of present part names; nothing else is decided here.
+//! of a set of parts, the reduced right-hand side and quantities along a trajectory (the run is
+//! `solve` with `parts`, in `solve.rs`). Parts cross the boundary as the list of present part
+//! names; nothing else is decided here.
 
 use std::time::Instant;
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
-use pyo3::import_exception;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use super::error::BindingError;
-use super::solve::{params_from, solution_dict};
-use super::watch::{guarded, SIGNAL_POLL};
+use super::solve::{modes_from, params_from, parts_from, stick_values};
+use super::watch::guarded;
 use crate::model::mode::MODE_QUANTITY_NAMES;
 use crate::model::reduced_run::{ObservableEval, ReducedQuantity};
-use crate::model::{
-    simulate_reduced, Mode, Parts, PartsError, Reduced, ReducedError, ReducedRunError,
-};
-use crate::ode::{Method, Options, Output, System};
-use crate::simulate::{EventSpec, Friction};
+use crate::model::{Params, Reduced};
+use crate::ode::System;
 
-import_exception!(stickslip.errors, OptionError);
-import_exception!(stickslip.errors, EventError);
-
-fn parts_error(e: &PartsError) -> PyErr {
-    OptionError::new_err((e.to_string(), "parts"))
-}
-
-fn parts_from(names: &[String]) -> PyResult<Parts> {
-    Parts::from_present(names).map_err(|e| parts_error(&e))
-}
-
-fn reduced_error(e: ReducedError) -> PyErr {
-    match e {
-        ReducedError::Param(p) => BindingError::from(p).into(),
-        ReducedError::Parts(p) => parts_error(&p),
-    }
+/// The reduced `tanh` system of the parts named `parts`.
+fn reduced_from(p: Params, parts: &[String]) -> Result<Reduced, BindingError> {
+    Ok(Reduced::new(p, parts_from(parts)?)?)
 }
 
 /// The state names of the model with the present parts `parts`, in state order.
@@ -54,7 +37,7 @@ pub fn reduced_rhs_py<'py>(
     y: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = params_from(&params)?;
-    let sys = Reduced::new(p, parts_from(&parts)?).map_err(reduced_error)?;
+    let sys = reduced_from(p, &parts)?;
     let y = y.as_slice()?.to_vec();
     if y.len() != sys.dim() {
         return Err(BindingError::Shape(format!(
@@ -83,24 +66,9 @@ pub fn reduced_quantity_py<'py>(
     modes: Option<PyReadonlyArray1<'py, u64>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = params_from(&params)?;
-    let sys = Reduced::new(p, parts_from(&parts)?).map_err(reduced_error)?;
+    let sys = reduced_from(p, &parts)?;
     let n = sys.dim();
-    let modes: Option<Vec<Mode>> = match &modes {
-        Some(codes) => Some(
-            codes
-                .as_slice()?
-                .iter()
-                .map(|&c| {
-                    Mode::from_code(c).ok_or_else(|| {
-                        PyErr::from(BindingError::Shape(format!(
-                            "modes: {c} is not a mode code"
-                        )))
-                    })
-                })
-                .collect::<PyResult<_>>()?,
-        ),
-        None => None,
-    };
+    let modes = modes.as_ref().map(modes_from).transpose()?;
     if ys.ndim() != 2 || ys.shape()[1] != n || !ys.is_c_contiguous() {
         return Err(BindingError::Shape(format!(
             "states must be a C-contiguous (m, {n}) array, got shape {:?}",
@@ -119,11 +87,7 @@ pub fn reduced_quantity_py<'py>(
                 "'{name}' needs the modes of a friction=\"switch\" run"
             )));
         };
-        let out: Vec<f64> = m
-            .iter()
-            .map(|mode| f64::from(u8::from(mode.0[block].is_stick())))
-            .collect();
-        return Ok(out.into_pyarray(py));
+        return Ok(stick_values(&m, block).into_pyarray(py));
     }
     let q = ReducedQuantity::from_name(&sys.model, name).map_err(PyValueError::new_err)?;
     let eval = ObservableEval::new(&sys.model);
@@ -134,122 +98,6 @@ pub fn reduced_quantity_py<'py>(
             .collect()
     })?;
     Ok(out.into_pyarray(py))
-}
-
-/// Integrates the reduced model of `parts` from the reduced state `y0`; the same options and
-/// result as `solve`.
-#[pyfunction(name = "solve_reduced")]
-#[pyo3(signature = (
-    params, parts, t_span, y0, *, rtol, atol, t_eval=None, dense_output=false,
-    max_step=f64::INFINITY, first_step=None, max_steps=100_000, events=Vec::new(),
-    stiffness_interval=1000, stop_on_stiffness=false, event_scan=4, friction="tanh",
-    method="dopri5"
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn solve_reduced_py<'py>(
-    py: Python<'py>,
-    params: PyReadonlyArray1<'py, f64>,
-    parts: Vec<String>,
-    t_span: (f64, f64),
-    y0: PyReadonlyArray1<'py, f64>,
-    rtol: Vec<f64>,
-    atol: Vec<f64>,
-    t_eval: Option<PyReadonlyArray1<'py, f64>>,
-    dense_output: bool,
-    max_step: f64,
-    first_step: Option<f64>,
-    max_steps: u64,
-    events: Vec<(String, f64, i32, bool)>,
-    stiffness_interval: u64,
-    stop_on_stiffness: bool,
-    event_scan: usize,
-    friction: &str,
-    method: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = params_from(&params)?;
-    let parts = parts_from(&parts)?;
-    let friction = Friction::from_name(friction).ok_or_else(|| {
-        BindingError::Option(
-            "friction",
-            format!(
-                "friction must be one of {:?}, got '{friction}'",
-                Friction::NAMES
-            ),
-        )
-    })?;
-    let method = Method::from_name(method).ok_or_else(|| {
-        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-        BindingError::Option(
-            "method",
-            format!("method must be one of {names:?}, got '{method}'"),
-        )
-    })?;
-    let y0 = y0.as_slice()?.to_vec();
-    let output = match &t_eval {
-        Some(a) => Output::Times(a.as_slice()?.to_vec()),
-        None => Output::Steps,
-    };
-    let opts = Options {
-        rtol,
-        atol,
-        max_step,
-        first_step,
-        max_steps,
-        stiffness_interval,
-        stop_on_stiffness,
-        event_scan,
-        ..Options::for_method(method)
-    };
-    let specs: Vec<EventSpec> = events
-        .into_iter()
-        .map(|(name, level, direction, terminal)| EventSpec {
-            name,
-            level,
-            direction,
-            terminal,
-        })
-        .collect();
-    let (result, signal) = py.detach(|| {
-        let mut signal: Option<PyErr> = None;
-        let mut last_poll = Instant::now();
-        let mut interrupt = || {
-            if last_poll.elapsed() < SIGNAL_POLL {
-                return false;
-            }
-            last_poll = Instant::now();
-            match Python::attach(|py| py.check_signals()) {
-                Ok(()) => false,
-                Err(e) => {
-                    signal = Some(e);
-                    true
-                }
-            }
-        };
-        let r = guarded("solve_reduced", || {
-            simulate_reduced(
-                &p,
-                parts,
-                friction,
-                t_span,
-                &y0,
-                &opts,
-                &output,
-                &specs,
-                dense_output,
-                &mut interrupt,
-            )
-        });
-        (r, signal)
-    });
-    if let Some(err) = signal {
-        return Err(err);
-    }
-    let sol = result?.map_err(|e| match e {
-        ReducedRunError::Simulate(s) => PyErr::from(BindingError::from(s)),
-        ReducedRunError::Parts(p) => parts_error(&p),
-        ReducedRunError::Event { .. } => EventError::new_err((e.to_string(), "events")),
-    })?;
-    solution_dict(py, sol, friction, t_span.1 >= t_span.0)
 }
 
 /// Seconds taken by `n` evaluations of the right-hand side at `y`, in a loop in Rust (for
@@ -269,7 +117,7 @@ pub fn time_rhs_py(
     let p = params_from(&params)?;
     let y = y.as_slice()?.to_vec();
     let reduced = match &parts {
-        Some(names) => Some(Reduced::new(p, parts_from(names)?).map_err(reduced_error)?),
+        Some(names) => Some(reduced_from(p, names)?),
         None => None,
     };
     let dim = reduced.as_ref().map_or(crate::model::N_STATES, |s| s.dim());

@@ -16,9 +16,11 @@ use super::error::BindingError;
 use super::watch::{guarded, SIGNAL_POLL};
 use crate::model::mode::{modes_at, MODE_QUANTITY_NAMES};
 use crate::model::switch_friction::observable_in_mode;
-use crate::model::{rhs, transitions, Mode, Observable, Params, N_PARAMS, N_STATES};
+use crate::model::{
+    rhs, simulate_reduced, transitions, Mode, Observable, Params, Parts, N_PARAMS, N_STATES,
+};
 use crate::ode::{FailureKind, Method, Options, Output, Solution, Status};
-use crate::simulate::{simulate, EventSpec, Friction, Quantity};
+use crate::simulate::{simulate_run, EventSpec, Friction, Quantity, RunSpec};
 
 pub(super) fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
     let v = values
@@ -69,7 +71,7 @@ pub fn rhs_py<'py>(
 }
 
 /// Mode codes (see `Mode::code`) as modes; names the argument `modes` on error.
-fn modes_from(codes: &PyReadonlyArray1<'_, u64>) -> Result<Vec<Mode>, BindingError> {
+pub(super) fn modes_from(codes: &PyReadonlyArray1<'_, u64>) -> Result<Vec<Mode>, BindingError> {
     let codes = codes
         .as_slice()
         .map_err(|_| BindingError::Shape("modes must be contiguous".into()))?;
@@ -147,22 +149,34 @@ pub fn quantity_py<'py>(
                 .zip(m)
                 .map(|(y, &mode)| observable_in_mode(*o, &p, y, mode))
                 .collect(),
-            Eval::Stick(b, m) => m
-                .iter()
-                .map(|mode| f64::from(u8::from(mode.0[*b].is_stick())))
-                .collect(),
+            Eval::Stick(b, m) => stick_values(m, *b),
         }
     })?;
     Ok(out.into_pyarray(py))
 }
 
-/// Integrates the model; returns a dict of raw results (see `stickslip/_core.pyi`).
+/// `stick1` (`block` 0) or `stick2` (1) per mode: 1.0 while the block sticks, else 0.0.
+pub(super) fn stick_values(modes: &[Mode], block: usize) -> Vec<f64> {
+    modes
+        .iter()
+        .map(|mode| f64::from(u8::from(mode.0[block].is_stick())))
+        .collect()
+}
+
+/// The present parts named `names` (see `PART_NAMES`); raises `OptionError` naming `parts`.
+pub(super) fn parts_from(names: &[String]) -> Result<Parts, BindingError> {
+    Ok(Parts::from_present(names)?)
+}
+
+/// Integrates the model; returns a dict of raw results (see `stickslip/_core.pyi`). With
+/// `parts` (the names of the present parts) the reduced model of those parts, from a reduced
+/// `y0` (`crate::model::simulate_reduced`); without, the paper's full model.
 #[pyfunction(name = "solve")]
 #[pyo3(signature = (
     params, t_span, y0, *, rtol, atol, t_eval=None, dense_output=false,
     max_step=f64::INFINITY, first_step=None, max_steps=100_000, events=Vec::new(),
     stiffness_interval=1000, stop_on_stiffness=false, event_scan=4, friction="tanh",
-    method="dopri5"
+    method="dopri5", parts=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve_py<'py>(
@@ -183,8 +197,10 @@ pub fn solve_py<'py>(
     event_scan: usize,
     friction: &str,
     method: &str,
+    parts: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params)?;
+    let parts = parts.as_deref().map(parts_from).transpose()?;
     let friction = Friction::from_name(friction).ok_or_else(|| {
         BindingError::Option(
             "friction",
@@ -201,7 +217,12 @@ pub fn solve_py<'py>(
             format!("method must be one of {names:?}, got '{method}'"),
         )
     })?;
-    let y0 = state_from(&y0, "y0")?;
+    // The full model's state has a fixed shape, checked here; a reduced one's length is the
+    // core's to check against its layout.
+    let y0 = match parts {
+        None => state_from(&y0, "y0")?.to_vec(),
+        Some(_) => y0.as_slice()?.to_vec(),
+    };
     // Copy everything out of Python objects: nothing borrowed may cross the lock release below.
     let output = match &t_eval {
         Some(a) => Output::Times(a.as_slice()?.to_vec()),
@@ -243,25 +264,26 @@ pub fn solve_py<'py>(
                 }
             }
         };
-        let r = guarded("solve", || {
-            simulate(
-                &p,
-                friction,
-                t_span,
-                &y0,
-                &opts,
-                &output,
-                &specs,
-                dense_output,
-                &mut interrupt,
-            )
+        let run = RunSpec {
+            t_span,
+            y0: &y0,
+            opts: &opts,
+            output: &output,
+            dense_output,
+        };
+        let r = guarded("solve", || match parts {
+            None => {
+                simulate_run(&p, friction, &run, &specs, &mut interrupt).map_err(BindingError::from)
+            }
+            Some(parts) => simulate_reduced(&p, parts, friction, &run, &specs, &mut interrupt)
+                .map_err(BindingError::from),
         });
         (r, signal)
     });
     if let Some(err) = signal {
         return Err(err);
     }
-    let sol = result?.map_err(BindingError::from)?;
+    let sol = result??;
     solution_dict(py, sol, friction, t_span.1 >= t_span.0)
 }
 
@@ -276,7 +298,7 @@ fn failure_name(kind: &FailureKind) -> &'static str {
     }
 }
 
-pub(super) fn solution_dict(
+fn solution_dict(
     py: Python<'_>,
     sol: Solution,
     friction: Friction,

@@ -218,6 +218,50 @@ def test_cli_basins_use_the_fixed_points_of_every_kappa(tmp_path):
     assert "tilted left" in left.split(",")[0], left
 
 
+def test_cli_writes_the_lyapunov_map_of_a_2d_sweep(tmp_path):
+    spec = _spec(
+        tmp_path,
+        "lmap",
+        """
+        description = "largest exponent over belt velocity and kappa"
+        [params]
+        m = 0.1
+        [grid]
+        kappa = [0.35, 0.5]
+        v_dr = [0.2, 0.5]
+        [run]
+        t_end = 6.0
+        rtol = 1e-7
+        atol = 1e-9
+        max_steps = 10000000
+        method = "dopri5"
+        friction = "switch"
+        [measures]
+        names = ["lyapunov"]
+        transient = 1.0
+        renorm_interval = 0.5
+        """,
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--no-progress"]) == 0
+    assert (out / "lyapunov_map.png").read_bytes()[:8] == PNG
+    ((name, m),) = sweep_displays(load_sweep(out))
+    assert name == "lyapunov_map" and isinstance(m, LyapunovMap)
+    assert (m.x_name, m.y_name) == ("v_dr", "kappa") and m.exponent.shape == (2, 2)
+    # The file's settings reach the measure: the point equals `lyapunov` with them.
+    one = ss.lyapunov(
+        Params(m=0.1, kappa=0.5, v_dr=0.2),
+        (0.0, 6.0),
+        n=1,
+        transient=1.0,
+        renorm_interval=0.5,
+        rtol=1e-7,
+        atol=1e-9,
+        friction="switch",
+    )
+    assert m.exponent[1, 0] == one.largest
+
+
 def test_cli_without_a_figure_says_so_and_no_plot_writes_none(tmp_path, capsys):
     body = """
         description = "final states only"

@@ -88,7 +88,7 @@ impl Stepper for Dop853 {
     ) -> f64 {
         dop853_step(sys, &DOP853, t, y, h, &mut self.work);
         stats.n_rhs += (N_STEP_STAGES - 1) as u64;
-        dop853_error(&DOP853, h, y, &self.work, tol)
+        dop853_error(&DOP853, h, y, &mut self.work, tol)
     }
 
     fn accept<S: System + ?Sized>(

@@ -20,8 +20,11 @@ pub struct Dop853Work {
     pub y_stage: Vec<f64>,
     /// The order-8 solution at `t + h`.
     pub y_new: Vec<f64>,
-    /// Scratch: stage arguments of the dense-output stages, and the weighted stage sums.
+    /// Scratch: stage arguments of the dense-output stages, and the weighted stage sums; after
+    /// a step, the sum `sum_j b_j k_j` of its new solution (`dop853.f`'s `K4`).
     pub scratch: Vec<f64>,
+    /// The order-5 error sum `sum_j e5_j k_j` of the last error estimate.
+    pub err5: Vec<f64>,
 }
 
 impl Dop853Work {
@@ -32,6 +35,7 @@ impl Dop853Work {
             y_stage: vec![0.0; n],
             y_new: vec![0.0; n],
             scratch: vec![0.0; n],
+            err5: vec![0.0; n],
         }
     }
 }
@@ -77,6 +81,7 @@ pub fn dop853_step<S: System + ?Sized>(
         y_stage,
         y_new,
         scratch,
+        ..
     } = work;
     // Stage 2 is `y + (h a21) k1` in the reference code (one product less).
     let ha = h * tab.a[1][0];
@@ -104,37 +109,52 @@ pub fn dop853_step<S: System + ?Sized>(
 /// bhat3_j) k_j`, each scaled by `sk_i = atol_i + rtol_i max(|y_i|, |y_new_i|)`,
 /// `err = |h| E5 / sqrt(n (E5 + 0.01 E3))` with `E5, E3` the sums of squares: the order-5
 /// estimate, corrected by the order-3 one where the latter is large (HNW I, Sec. II.10).
+///
+/// The b-sum is the one the step left in `work.scratch` (the same terms in the same order), and
+/// the e5-sum is accumulated stage by stage over whole vectors like the stages: the additions
+/// of `dop853.f` in its order for every component, in loops the compiler vectorises.
 pub fn dop853_error(
     tab: &Dop853Tableau,
     h: f64,
     y: &[f64],
-    work: &Dop853Work,
+    work: &mut Dop853Work,
     tol: &Tolerances,
 ) -> f64 {
-    let k = &work.k;
+    let n = y.len();
+    let Dop853Work {
+        k,
+        y_new,
+        scratch,
+        err5: e5,
+        ..
+    } = work;
+    let e5 = &mut e5[..n];
+    e5.fill(0.0);
+    for (ej, kj) in tab.e5.iter().zip(k.iter()) {
+        if *ej != 0.0 {
+            for (s, kv) in e5.iter_mut().zip(&kj[..n]) {
+                *s += ej * kv;
+            }
+        }
+    }
+    let (bsum, y_new) = (&scratch[..n], &y_new[..n]);
+    let (k0, k8, k11) = (&k[0][..n], &k[8][..n], &k[11][..n]);
+    let (bh0, bh8, bh11) = (tab.bhat3[0], tab.bhat3[8], tab.bhat3[11]);
     let (mut err5, mut err3) = (0.0, 0.0);
-    for i in 0..y.len() {
-        let sk = tol.atol[i] + tol.rtol[i] * y[i].abs().max(work.y_new[i].abs());
-        // A component that overflowed would pass the test (err_i / inf = 0): not finite.
-        if work.y_new[i].is_infinite() {
-            return f64::INFINITY;
-        }
-        let mut bsum = 0.0;
-        let mut e5 = 0.0;
-        for ((bj, ej), kj) in tab.b.iter().zip(&tab.e5).zip(k) {
-            if *bj != 0.0 {
-                bsum += bj * kj[i];
-            }
-            if *ej != 0.0 {
-                e5 += ej * kj[i];
-            }
-        }
+    // A component that overflowed would pass the test (err_i / inf = 0): not finite.
+    let mut overflow = false;
+    for i in 0..n {
+        let sk = tol.atol[i] + tol.rtol[i] * y[i].abs().max(y_new[i].abs());
+        overflow |= y_new[i].is_infinite();
         // dop853.f: ERRI = K4 - BHH1 K1 - BHH2 K9 - BHH3 K3 (K4 the b-sum, K3 stage 12).
-        let e3 = bsum - tab.bhat3[0] * k[0][i] - tab.bhat3[8] * k[8][i] - tab.bhat3[11] * k[11][i];
+        let e3 = bsum[i] - bh0 * k0[i] - bh8 * k8[i] - bh11 * k11[i];
         let r3 = e3 / sk;
-        let r5 = e5 / sk;
+        let r5 = e5[i] / sk;
         err3 += r3 * r3;
         err5 += r5 * r5;
+    }
+    if overflow {
+        return f64::INFINITY;
     }
     let mut deno = err5 + 0.01 * err3;
     if deno <= 0.0 {
