@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from . import __version__, analysis_cli, bench_cli, sweep_cli
+from . import __version__, _core, analysis_cli, bench_cli, sweep_cli
 from .errors import InputError, IntegrationError
 from .scenes import Scene, list_scenes, load_scene
 
@@ -91,6 +91,16 @@ def _parser() -> argparse.ArgumentParser:
         "--t-end", type=float, help="end the run(s) at this time [s] instead of the scene's"
     )
     run.add_argument(
+        "--method",
+        choices=_core.METHODS,
+        help="integration method instead of the scene's [run].method (see simulate)",
+    )
+    run.add_argument(
+        "--friction",
+        choices=_core.FRICTION_LAWS,
+        help="friction law instead of the scene's [model].friction",
+    )
+    run.add_argument(
         "--dry-run", action="store_true", help="list the scenes and files, run nothing"
     )
 
@@ -116,6 +126,8 @@ def _parser() -> argparse.ArgumentParser:
         "--duration", type=_positive_float, help="video length [s] (default: the animation's)"
     )
     anim.add_argument("--t-end", type=float, help="simulate up to this time [s]")
+    anim.add_argument("--method", choices=_core.METHODS, help="integration method")
+    anim.add_argument("--friction", choices=_core.FRICTION_LAWS, help="friction law")
     sweep_cli.add_parser(sub)
     _COMMANDS["bench"] = bench_cli.add_parser(sub)
     analysis_cli.add_parsers(sub)
@@ -130,6 +142,16 @@ def _with_t_end(scene: Scene, t_end: float | None) -> Scene:
         raise InputError(f"--t-end must be a finite time after the start {t0:g} s, got {t_end}")
     run = dataclasses.replace(scene.run, t_span=(t0, t_end))
     return dataclasses.replace(scene, run=run)
+
+
+def _with_run_options(scene: Scene, args: argparse.Namespace) -> Scene:
+    """The scene with the command line's ``--t-end``, ``--method`` and ``--friction``."""
+    scene = _with_t_end(scene, args.t_end)
+    if args.friction is not None:
+        scene = dataclasses.replace(scene, friction=args.friction)
+    if args.method is not None and scene.run is not None:
+        scene = dataclasses.replace(scene, run=dataclasses.replace(scene.run, method=args.method))
+    return scene
 
 
 def _cmd_scenes(args: argparse.Namespace) -> int:
@@ -154,7 +176,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not args.all and args.scene is None:
         raise InputError("run: give a scene (a name from 'stickslip scenes' or a file) or --all")
     names: Sequence[str | Path] = PAPER_SCENES if args.all else [args.scene]
-    scenes = [_with_t_end(load_scene(name), args.t_end) for name in names]
+    scenes = [_with_run_options(load_scene(name), args) for name in names]
     data = not args.no_data
     if args.dry_run:
         for scene in scenes:
@@ -247,7 +269,7 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     out: Path = args.output
     if out.suffix.lower() not in (".gif", ".mp4"):
         raise InputError(f"animate: the output must end in .gif or .mp4, got '{out}'")
-    scene = _with_t_end(load_scene(args.scene), args.t_end)
+    scene = _with_run_options(load_scene(args.scene), args)
     if scene.run is None:
         raise InputError(f"animate: scene '{scene.name}' has no [run] to animate")
     try:

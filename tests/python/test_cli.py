@@ -106,6 +106,26 @@ def test_python_dash_m():
 # -- run ------------------------------------------------------------------------------------------
 
 
+def test_run_method_and_friction_options_override_the_scene(capsys, tmp_path):
+    status, _, err = run_cli(
+        capsys,
+        *("run", "fig11", "--out", str(tmp_path), "--t-end", "2"),
+        *("--method", "rodas", "--friction", "switch"),
+    )
+    assert status == 0, err
+    meta = json.loads((tmp_path / "fig11.json").read_text())
+    assert meta["scene"]["run"]["method"] == "rodas"
+    assert meta["scene"]["model"]["friction"] == "switch"
+    # What ran is what was asked for: RODAS's counters, and the switch model's exact stick
+    # (the block moves with the belt, v_rel = 0 to rounding, for a good share of the samples;
+    # the tanh law only creeps at |v_rel| of order eps = 1e-4 there).
+    assert meta["result"]["stats"]["method"] == "rodas"
+    assert meta["result"]["stats"]["n_lu"] > 0
+    with np.load(tmp_path / "fig11.npz") as data:
+        v_rel = data["observables"][list(data["observable_names"]).index("v_rel1")]
+    assert np.mean(np.abs(v_rel) < 1e-12) > 0.05
+
+
 def test_run_one_scene_writes_figures_and_data(capsys, tmp_path):
     status, out, err = run_cli(capsys, "run", "fig09", "--out", str(tmp_path), "--t-end", "2")
     assert status == 0, err
@@ -207,6 +227,8 @@ def test_failed_integration_exits_1(capsys, tmp_path):
         (["run", "fig05", "--t-end", "-1"], "--t-end must be a finite time after the start"),
         (["run", "fig05", "--dpi", "0"], "expected a positive number"),
         (["run", "fig05", "--bogus"], "unrecognized arguments: --bogus"),
+        (["run", "fig05", "--method", "rk45"], "invalid choice: 'rk45'"),
+        (["run", "fig05", "--friction", "coulomb"], "invalid choice: 'coulomb'"),
         (["frobnicate"], "invalid choice: 'frobnicate'"),
         ([], "the following arguments are required"),
         (["animate", "fig05", "-o", "x.avi"], "must end in .gif or .mp4"),
