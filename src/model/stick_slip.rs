@@ -167,8 +167,13 @@ pub fn bob_step_limit(p: &Params, y: &[f64], h: f64) -> f64 {
 /// pendulum springs of non-zero length, and no bob on its repelling body. `Err` describes the
 /// singularity (the time is not repeated: the integrator's failure message states it).
 pub fn admissible(p: &Params, y: &[f64]) -> Result<(), String> {
-    // Non-finite values first: every comparison below would be false for NaN.
-    if let Some((i, v)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+    // Non-finite values first: every comparison below would be false for NaN. (A branch-free
+    // test first, since this runs after every step; the search only on failure.)
+    let non_finite = y.iter().fold(false, |acc, v| acc | !v.is_finite());
+    if let Some((i, v)) = non_finite
+        .then(|| y.iter().enumerate().find(|(_, v)| !v.is_finite()))
+        .flatten()
+    {
         let name = STATE_NAMES.get(i).copied().unwrap_or("?");
         return Err(format!("state component {name} became non-finite ({v})"));
     }

@@ -295,7 +295,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             // overflow where the end did not: such a point must not reach the output, and the
             // failure is the last finite time's.
             let emitted = &self.y_out[n_out.1..];
-            if self.y.iter().chain(emitted).any(|v| !v.is_finite()) {
+            if !all_finite(&self.y) || !all_finite(emitted) {
                 self.t_out.truncate(n_out.0);
                 self.y_out.truncate(n_out.1);
                 self.t = t_before;
@@ -359,6 +359,16 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             outcome: self.outcome,
         }
     }
+}
+
+/// Whether every value is finite: an OR of "exponent all ones" over the bits, which the
+/// compiler vectorises (the state is checked after every step).
+#[inline]
+fn all_finite(xs: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    xs.iter()
+        .fold(0u64, |acc, v| acc | u64::from(v.to_bits() & EXP == EXP))
+        == 0
 }
 
 /// What the end of an accepted step leads to.

@@ -38,6 +38,13 @@ pub(super) fn hermite_clear(g0: f64, g1: f64, d0: f64, d1: f64) -> bool {
     };
     let (a, b, da, db) = (sign * g0, sign * g1, sign * d0, sign * d1);
     let margin = MARGIN * ((b - a).abs() + da.abs() + db.abs());
+    // Fast path: the value basis functions are a convex pair and the slope ones stay within
+    // 4/27 in magnitude, so p(s) >= min(a, b) - 4/27 (|da| + |db|) on [0, 1]. Most steps of a
+    // run far from any surface are settled here; the exact minimum below decides the rest (the
+    // answer is the same either way, the bound only being the cheaper proof).
+    if a.min(b) - 4.0 / 27.0 * (da.abs() + db.abs()) > margin {
+        return true;
+    }
     // p(s) = a + da s + c2 s^2 + c3 s^3 in monomial form.
     let c2 = 3.0 * (b - a) - 2.0 * da - db;
     let c3 = 2.0 * (a - b) + da + db;

@@ -17,7 +17,7 @@ pub struct StepWork {
     pub y_stage: Vec<f64>,
     /// The propagated (order-5) solution at `t + h`.
     pub y_new: Vec<f64>,
-    /// The error estimate `sum_j e_j k_j` of the last step (before scaling by `h`).
+    /// The scaled error estimate `h sum_j e_j k_j[i] / sk_i` of the last step.
     pub err: Vec<f64>,
 }
 
@@ -140,7 +140,8 @@ impl Tolerances {
 
 /// Hairer's error norm of the step: the RMS over components of
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
-/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives `sum_j e_j k_j`.
+/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the scaled errors
+/// `h sum_j e_j k_j[i] / sk_i`.
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
     let StepWork { k, y_new, err, .. } = work;
@@ -162,17 +163,16 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &T
         }
     }
     let (y_new, rtol, atol) = (&y_new[..n], &tol.rtol[..n], &tol.atol[..n]);
-    let mut sum = 0.0;
     // A component that overflowed would pass the test (err_i / inf = 0): not finite.
-    let mut overflow = false;
-    for i in 0..n {
-        let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
-        let r = h * err[i] / sk;
-        sum += r * r;
-        overflow |= y_new[i].is_infinite();
-    }
-    if overflow {
+    if y_new.iter().any(|v| v.is_infinite()) {
         return f64::INFINITY;
     }
+    // The scaled errors first, in a loop the compiler vectorises (divisions included), then
+    // their squares summed in component order as dopri5.f sums them.
+    for i in 0..n {
+        let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
+        err[i] = h * err[i] / sk;
+    }
+    let sum = err[..n].iter().fold(0.0, |acc, r| acc + r * r);
     (sum / n as f64).sqrt()
 }
