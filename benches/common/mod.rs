@@ -95,6 +95,19 @@ impl System for Recorder<'_> {
     fn switches(&self, t: f64, y: &[f64], out: &mut [f64]) {
         self.inner.switches(t, y, out);
     }
+    fn switches_with_rates(
+        &self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        self.inner.switches_with_rates(t, y, f, values, rates)
+    }
+    fn max_step_hint(&self, t: f64, y: &[f64], h: f64) -> f64 {
+        self.inner.max_step_hint(t, y, h)
+    }
     fn check_state(&self, t: f64, y: &[f64]) -> Result<(), String> {
         self.inner.check_state(t, y)
     }
