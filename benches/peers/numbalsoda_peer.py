@@ -49,9 +49,9 @@ class Numbalsoda:
     def prepare(self) -> None:
         self.solve(1e-3, 1e-6)
 
-    def solve(self, rtol: float, atol: float) -> np.ndarray:
+    def _integrate(self, cfunc: Any, rtol: float, atol: float) -> np.ndarray:
         usol, ok = self.fn(
-            self.plain.address,
+            cfunc.address,
             self.y0,
             self.t_eval,
             data=self.data,
@@ -63,19 +63,12 @@ class Numbalsoda:
             raise RuntimeError(f"{self.name} failed at rtol {rtol:g}")
         return usol  # type: ignore[no-any-return]
 
+    def solve(self, rtol: float, atol: float) -> np.ndarray:
+        return self._integrate(self.plain, rtol, atol)
+
     def measure(self, rtol: float, atol: float) -> Run:
         self.data[N_PARAMS] = 0.0
-        usol, ok = self.fn(
-            self.counting.address,
-            self.y0,
-            self.t_eval,
-            data=self.data,
-            rtol=rtol,
-            atol=atol,
-            mxstep=MXSTEP,
-        )
-        if not ok:
-            raise RuntimeError(f"{self.name} failed at rtol {rtol:g}")
+        usol = self._integrate(self.counting, rtol, atol)
         nfev = int(self.data[N_PARAMS])
         return Run(np.asarray(usol).T.copy(), nfev, None, "counted in the cfunc")
 
