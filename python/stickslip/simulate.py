@@ -79,6 +79,15 @@ def checked_state(
     """``y`` as a C-contiguous float array of shape ``(len(names),)`` (default 16), finite;
     else InitialStateError."""
     n = len(names)
+    if (
+        type(y) is np.ndarray
+        and y.dtype == np.float64
+        and y.shape == (n,)
+        and y.flags.c_contiguous
+        and np.isfinite(y).all()
+    ):
+        # The common call (solve_ivp handing its own state back): nothing to convert.
+        return y
     arr = _real_array(y, what, InitialStateError, f"an array of {n} real numbers")
     if arr.shape != (n,):
         hint = "" if n == len(STATE_NAMES) else f" (the states {' '.join(names)})"
@@ -394,8 +403,10 @@ def rhs(
     The model is autonomous, so ``t`` is accepted for ``solve_ivp`` compatibility only.
     """
     params = Params() if params is None else params
-    model = as_parts(parts)
-    if not model.is_full:
-        y_arr = _state(y, "y", model.state_names)
-        return _core.reduced_rhs(params.as_array(), list(model.present), y_arr)
+    if parts is not None:
+        # Only build the layout when one is asked for: this function is a peer's rhs callback.
+        model = as_parts(parts)
+        if not model.is_full:
+            y_arr = _state(y, "y", model.state_names)
+            return _core.reduced_rhs(params.as_array(), list(model.present), y_arr)
     return _core.rhs(params.as_array(), _state(y, "y"))
