@@ -86,12 +86,20 @@ impl StiffnessDetector {
 /// at the same time; 0 when the points coincide.
 #[inline]
 pub fn h_lambda(h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: &[f64]) -> f64 {
-    let mut num = 0.0;
-    let mut den = 0.0;
-    for i in 0..y_new.len() {
-        num += (f_new[i] - f_stage[i]).powi(2);
-        den += (y_new[i] - y_stage[i]).powi(2);
+    // Four partial sums each: the test runs after every accepted step (for the stiff spans), and
+    // one running sum would be a chain of dependent additions; the order only rounds.
+    let n = y_new.len();
+    let (y_stage, f_new, f_stage) = (&y_stage[..n], &f_new[..n], &f_stage[..n]);
+    let (mut num, mut den) = ([0.0; 4], [0.0; 4]);
+    for i in 0..n {
+        let (df, dy) = (f_new[i] - f_stage[i], y_new[i] - y_stage[i]);
+        num[i % 4] += df * df;
+        den[i % 4] += dy * dy;
     }
+    let (num, den) = (
+        (num[0] + num[1]) + (num[2] + num[3]),
+        (den[0] + den[1]) + (den[2] + den[3]),
+    );
     if den > 0.0 {
         h.abs() * (num / den).sqrt()
     } else {
