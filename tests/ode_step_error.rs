@@ -1,7 +1,7 @@
 //! The fused step-and-error path of DOPRI5 (`rk_step_with_error`, which computes the error
-//! weights before the last evaluation and multiplies by them) against the plain `rk_step` followed
-//! by `error_norm`, and both against the definition of Hairer's norm evaluated here directly,
-//! in the order of `dopri5.f` (HNW I, Eq. (II.4.11)).
+//! weights before the last evaluation) against the plain `rk_step` followed by `error_norm`, and
+//! both against the definition of Hairer's norm evaluated here directly, in the order and with
+//! the divisions of `dopri5.f` (HNW I, Eq. (II.4.11)).
 
 use stickslip::model::{Params, StickSlip, N_STATES};
 use stickslip::ode::step::{error_norm, rk_step, rk_step_with_error, StepWork, Tolerances};
@@ -50,9 +50,10 @@ fn fused_step_error_is_the_norm_of_the_plain_step() {
         rk_step(&sys, &DOPRI5, 0.0, &Y, h, &mut a);
         let plain = error_norm(&DOPRI5, h, &Y, &mut a, &tol);
         let fused = rk_step_with_error(&sys, &DOPRI5, 0.0, &Y, h, &mut b, &tol);
-        // The same stages, bit for bit: only the error norm is computed differently.
+        // The same stages and the same norm, bit for bit: only the order of the work differs.
         assert_eq!(a.y_new, b.y_new);
         assert_eq!(a.k[6], b.k[6]);
+        assert_eq!(plain.to_bits(), fused.to_bits());
         let direct = norm_by_definition(h, &Y, &a, rtol, atol);
         assert!(
             direct > 1e-6,

@@ -118,13 +118,7 @@ pub fn rk_step_with_error<S: System + ?Sized>(
 ) -> f64 {
     rk_stages(sys, tab, t, y, h, work);
     let n = y.len();
-    {
-        let (y_new, w) = (&work.y_new[..n], &mut work.weight[..n]);
-        let (rtol, atol) = (&tol.rtol[..n], &tol.atol[..n]);
-        for i in 0..n {
-            w[i] = 1.0 / (atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs()));
-        }
-    }
+    error_weights(y, work, tol);
     sys.rhs(t + h, &work.y_new, &mut work.k[N_STAGES - 1]);
     error_sum(tab, work, n);
     let StepWork {
@@ -188,9 +182,10 @@ impl Tolerances {
 /// Hairer's error norm of the step: the RMS over components of
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
 /// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the scaled errors
-/// `h sum_j e_j k_j[i] / sk_i`.
+/// `h sum_j e_j k_j[i] / sk_i`. [`rk_step_with_error`] computes the same in one with the step.
 ///
-/// Each `err_i` is summed over the stages left to right as `dopri5.f` sums it. The squares are
+/// Each `err_i` is summed over the stages left to right as `dopri5.f` sums it, then multiplied
+/// by the weight `1 / sk_i` (`dopri5.f` divides: the two differ by rounding). The squares are
 /// summed in [`LANES`] interleaved partial sums instead of one running sum: a single chain of
 /// 16 dependent additions is the longest latency of the step end, and the order of a sum of
 /// squares (all positive) changes the norm by rounding only, an ulp or two, as scipy's
@@ -198,9 +193,23 @@ impl Tolerances {
 /// `tests/dopri5_reference.rs` are the same either way).
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
+    error_weights(y, work, tol);
     error_sum(tab, work, n);
-    let StepWork { y_new, err, .. } = work;
-    scaled_rms(h, y, &y_new[..n], &mut err[..n], tol)
+    let StepWork {
+        y_new, err, weight, ..
+    } = work;
+    weighted_rms(h, &y_new[..n], &mut err[..n], &weight[..n])
+}
+
+/// `work.weight = 1 / sk` with `sk_i = atol_i + rtol_i max(|y_i|, |y_new_i|)`.
+#[inline(always)]
+fn error_weights(y: &[f64], work: &mut StepWork, tol: &Tolerances) {
+    let n = y.len();
+    let (y_new, w) = (&work.y_new[..n], &mut work.weight[..n]);
+    let (rtol, atol) = (&tol.rtol[..n], &tol.atol[..n]);
+    for i in 0..n {
+        w[i] = 1.0 / (atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs()));
+    }
 }
 
 /// `work.err = sum_j e_j k_j`, the unscaled error estimate of the step divided by `h`.
@@ -226,43 +235,12 @@ fn error_sum(tab: &Tableau, work: &mut StepWork, n: usize) {
     }
 }
 
-/// Partial sums of [`scaled_rms`]: two SSE2 registers' worth, enough to hide the latency of an
-/// addition behind the next components (the final sum below is written for four).
+/// Partial sums of [`weighted_rms`]: two SSE2 registers' worth, enough to hide the latency of
+/// an addition behind the next components (the final sum below is written for four).
 const LANES: usize = 4;
 
-/// `sqrt(mean((h e_i / sk_i)^2))` with `sk_i = atol_i + rtol_i max(|y_i|, |y_new_i|)`, leaving
-/// the scaled errors in `e`; infinite if `y_new` overflowed (a component at infinity would
-/// otherwise pass the test, `e_i / inf = 0`).
-#[inline]
-pub fn scaled_rms(h: f64, y: &[f64], y_new: &[f64], e: &mut [f64], tol: &Tolerances) -> f64 {
-    let n = y.len();
-    let (y_new, e, rtol, atol) = (&y_new[..n], &mut e[..n], &tol.rtol[..n], &tol.atol[..n]);
-    let mut acc = [0.0; LANES];
-    let mut overflow = false;
-    let body = |i: usize, e: &mut [f64], acc: &mut f64, overflow: &mut bool| {
-        let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
-        let r = h * e[i] / sk;
-        e[i] = r;
-        *acc += r * r;
-        *overflow |= y_new[i].abs() == f64::INFINITY;
-    };
-    let full = n - n % LANES;
-    for base in (0..full).step_by(LANES) {
-        for (lane, a) in acc.iter_mut().enumerate() {
-            body(base + lane, e, a, &mut overflow);
-        }
-    }
-    for i in full..n {
-        body(i, e, &mut acc[i - full], &mut overflow);
-    }
-    if overflow {
-        return f64::INFINITY;
-    }
-    let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    (sum / n as f64).sqrt()
-}
-
-/// [`scaled_rms`] with the weights `w_i = 1 / sk_i` given.
+/// `sqrt(mean((h e_i w_i)^2))`, leaving the scaled errors in `e`; infinite if `y_new`
+/// overflowed (a component at infinity would otherwise pass the test, `e_i / inf = 0`).
 #[inline]
 fn weighted_rms(h: f64, y_new: &[f64], e: &mut [f64], w: &[f64]) -> f64 {
     let n = y_new.len();
