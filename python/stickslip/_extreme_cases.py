@@ -122,11 +122,6 @@ def _eps_cases() -> list[Case]:
             expect="TooManyStepsError",
             expect_variant={"rodas": "ok", "auto": "ok", "switch": "ok"},
             axes=("method", "friction"),
-            known_bugs={
-                "auto": "auto's own run now hands over to rodas at t = 0.0027 s and finishes "
-                "(2 887 evaluations), but its reference run at rtol = 1e-9 is auto's DOP853 "
-                "throughout (no handover at rtol <= 1e-9), which runs out of max_steps"
-            },
         )
     )
     return out
@@ -232,8 +227,13 @@ def _scale_cases() -> list[Case]:
             expect_variant={"rodas": "ok", "auto": "ok"},
             axes=("method", "friction"),
             known_bugs={
-                "rodas": "rodas ends 1.2e-3 away from its rtol = 1e-9 run at rtol = 1e-6 (138 "
-                "contact switches; dop853 1.8e-8, auto 3e-6): 1000x its tolerance"
+                "rodas": "rodas ends 1.2e-3 away from its rtol = 1e-9 run at rtol = 1e-6 (dop853 "
+                "1.8e-8, auto 3e-6), within its tolerances: the problem is ill-conditioned. The "
+                "light bobs leave their unstable hanging position, seeded by phi2_dot ~ 1e-8 rad/s "
+                "(below atol = 1e-9), growing like exp(300 t) until t = 0.076 s; rodas's 1e-10 "
+                "error in the seed shifts every later switch by 1e-5 s. phi2_dot(0) = 1e-10 "
+                "changes the end by 2e-2; rodas at atol = 1e-12 is 2e-5 off. dop853 and dopri5 "
+                "pass only because their steps are stability-limited there"
             },
         ),
         Case("masses-1e3", "masses", "every mass and inertia 1e3 x default", heavy),

@@ -60,12 +60,10 @@ pub fn solve<S: System + ?Sized>(
         Method::Dopri5 => run.whole::<Dopri5>(opts, interrupt),
         Method::Dop853 => run.whole::<Dop853>(opts, interrupt),
         Method::Rodas => run.whole::<Rodas>(opts, interrupt),
-        // See `Method::Auto`: at DOP853's tolerances RODAS would cost more than it saves.
+        // See `Method::Auto`: at DOP853's tolerances RODAS takes over only where it is far
+        // cheaper (`phases.rs`, `auto_tight`).
         Method::Auto => match Method::auto_explicit(&opts.rtol) {
-            Method::Dop853 => {
-                let control = opts.with_step_control_of(Method::Dop853);
-                run.whole::<Dop853>(&control, interrupt)
-            }
+            Method::Dop853 => run.auto_tight(interrupt),
             _ => run.auto(&mut Dopri5::new(n), interrupt),
         },
     };

@@ -11,14 +11,18 @@
 //!   the stiffness test says the explicit method is held back by stability (the one-way switch
 //!   in LSODA's spirit, Petzold 1983, without the switch back: in the paper's stick-slip runs
 //!   stiff phases recur, so returning would only buy new detections); at tight tolerances
-//!   DOP853 throughout, since there RODAS's order 4 needs more steps than the stability limit
-//!   costs an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the
-//!   time of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000).
+//!   DOP853, since there RODAS's order 4 needs about as many steps as the stability limit costs
+//!   an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the time
+//!   of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000). Only where
+//!   the stiffness is extreme does DOP853 hand over to RODAS: when a stiff span opens and a
+//!   trial RODAS step ten times DOP853's passes the error test (`phases.rs`,
+//!   `HANDOVER_STEP_RATIO`; at `eps = 1e-8` and `rtol = 1e-9` RODAS finishes the Fig. 11 case's
+//!   2 s in 2 400 steps where DOP853 would need 85 million).
 
 use std::fmt;
 
-/// Relative tolerance at or below which [`Method::Auto`] runs DOP853 (without switching to
-/// RODAS) instead of DOPRI5 (with the switch).
+/// Relative tolerance at or below which [`Method::Auto`] runs DOP853 (switching to RODAS only
+/// where the stiffness is extreme) instead of DOPRI5 (switching at the first stiff span).
 ///
 /// At `rtol = 1e-10` DOP853 needs 0.4 times the evaluations of DOPRI5 on the paper's Fig. 5 case;
 /// at `1e-6` the two are about even (measured 6 800 against 7 600).
@@ -34,7 +38,8 @@ pub enum Method {
     Dop853,
     /// The Rosenbrock method RODAS (order 4, embedded 3, L-stable, 3rd-order dense output).
     Rodas,
-    /// DOPRI5 switching to RODAS when the stiffness test fires, or DOP853 at tight tolerances.
+    /// DOPRI5 switching to RODAS when the stiffness test fires, or DOP853 at tight tolerances
+    /// (switching only where RODAS's steps would be ten times longer).
     Auto,
 }
 

@@ -3,13 +3,26 @@
 //! Both phases share the run's state (`Run`): output, events, dense output and statistics
 //! continue across the switch, and RODAS starts from the explicit method's last `f(t, y)`.
 //!
-//! In `auto`'s explicit phase the stiffness test is sharpened by [`Probed`]: where the system
+//! In `auto`'s DOPRI5 phase the stiffness test is sharpened by [`Probed`]: where the system
 //! has an exact Jacobian, every [`PROBE_EVERY`]-th accepted step (and every step while a probe
 //! is positive) also gets the tangent estimate of `|h lambda|`
 //! ([`super::stiffness::tangent_h_lambda`]), and the step counts as stiff if either estimate is
 //! beyond the stability limit. Hairer's secant estimate alone misses the stick phases of the
 //! paper's model at loose tolerances and small `eps` (see there).
+//!
+//! At DOP853's tolerances (`auto_tight`) a stiff span does not by itself pay for RODAS: its
+//! order 4 needs many more steps than DOP853's order 8 at `rtol <= 1e-9`, and each costs a
+//! Jacobian and an LU. A stability-limited explicit method sits at `|h lambda|` just beyond its
+//! stability limit however stiff the problem is (the controller holds it there; HNW II,
+//! Sec. IV.2), so `|h lambda|` cannot tell moderate from extreme stiffness, but the stiff
+//! method's step at the tolerance can: when a span opens, one RODAS step of
+//! [`HANDOVER_STEP_RATIO`] times DOP853's stability-limited step is attempted from the current
+//! point, and RODAS takes over only if that step passes its error test. The probes are not
+//! needed there: at tight tolerances DOP853 resolves the `tanh` layer and Hairer's secant
+//! estimate sees the stiffness (on the Fig. 11 case at `eps = 1e-8`, `rtol = 1e-9`, it reads
+//! 6.39 where the exact Jacobian gives 6.39).
 
+use super::dop853::Dop853;
 use super::driver::{Interrupt, Phase, Run};
 use super::error::Failure;
 use super::method::Method;
@@ -26,6 +39,19 @@ use super::system::System;
 /// probe is positive. A probe costs about what 13 evaluations of the paper's model cost (the
 /// dual-number Jacobian), a DOPRI5 step 6: every 50 steps adds about 4 % to a non-stiff run.
 pub const PROBE_EVERY: u64 = 50;
+
+/// How many times DOP853's stability-limited step a trial RODAS step must be to hand a stiff
+/// span of `auto`'s DOP853 phase over to RODAS.
+///
+/// A RODAS step on the paper's 16-state model costs five evaluations, the dual-number Jacobian
+/// (about 13 evaluations, see [`PROBE_EVERY`]), one LU and six solves, against DOP853's twelve
+/// evaluations; measured, a RODAS step takes about 2.4 times a DOP853 step (Fig. 11 case at
+/// `rtol = 1e-10`: 60 000 RODAS steps in 2.7 times the time of 54 000 DOP853 ones). RODAS pays
+/// where its steps are longer than that ratio; the factor 10 leaves a margin of four for the
+/// trial step not being typical of the span. There the two are far apart: on the Fig. 11 case
+/// (`eps = 1e-4`) at `rtol = 1e-10` RODAS's steps are about twice DOP853's stability-limited
+/// ones, at `eps = 1e-8` and `rtol = 1e-9` 30 000 times.
+pub const HANDOVER_STEP_RATIO: f64 = 10.0;
 
 impl<S: System + ?Sized> Run<'_, S> {
     /// A whole run with one method, its controller set up from `control`.
@@ -68,12 +94,72 @@ impl<S: System + ?Sized> Run<'_, S> {
             Phase::Done(outcome) => return outcome,
             Phase::Stiff { h } => h,
         };
-        self.stats.switched_at = Some(self.t);
-        let mut rodas = Rodas::new(self.sys.dim());
+        let mut rodas = Rodas::new(n);
         // The explicit method's f at the current point is RODAS's first f0: no evaluation.
         rodas.f0_mut().copy_from_slice(m.f0());
-        let stiff = opts.with_step_control_of(Method::Rodas);
-        match self.integrate(&mut rodas, Rodas::controller(&stiff), h, false, interrupt) {
+        self.rodas_to_end(&mut rodas, h, interrupt)
+    }
+
+    /// `method = auto` at DOP853's tolerances: DOP853, handing over to RODAS at the opening of
+    /// a stiff span only where a trial RODAS step [`HANDOVER_STEP_RATIO`] times DOP853's step
+    /// passes (see the module docs); else DOP853 goes on through the span.
+    ///
+    /// Continuing DOP853 after a declined handover gives it a fresh controller: `dop853.f`'s
+    /// step control has `beta = 0` (no memory of earlier errors) and the last step was
+    /// accepted, so the fresh controller decides exactly as the old one would have.
+    pub(super) fn auto_tight(&mut self, interrupt: Interrupt<'_>) -> Result<Status, Failure> {
+        let opts = self.opts;
+        let n = self.sys.dim();
+        let mut m = Dop853::new(n);
+        let mut h = self.begin(&mut m)?;
+        let explicit = opts.with_step_control_of(Method::Dop853);
+        let switch = opts.stiffness_interval > 0;
+        let mut rodas = Rodas::new(n);
+        loop {
+            let ctrl = Dop853::controller(&explicit);
+            match self.integrate(&mut m, ctrl, h, switch, &mut *interrupt) {
+                Phase::Done(outcome) => return outcome,
+                Phase::Stiff { h: h_explicit } => {
+                    if let Some(h_stiff) = self.rodas_pays(&mut rodas, m.f0(), h_explicit) {
+                        return self.rodas_to_end(&mut rodas, h_stiff, interrupt);
+                    }
+                    h = h_explicit;
+                }
+            }
+        }
+    }
+
+    /// The trial of [`Run::auto_tight`]: from the current point, whose derivative is `f0`, one
+    /// RODAS attempt of [`HANDOVER_STEP_RATIO`] times the explicit method's next step
+    /// `h_explicit`. Returns the trial step if it passes RODAS's error test, `None` if not or
+    /// if the span's end, `max_step` or the system's step limit leave no room for it (RODAS
+    /// could then save fewer than that many explicit steps). The attempt's work is counted; its
+    /// `f0` and Jacobian are those of RODAS's first step if it takes over.
+    fn rodas_pays(&mut self, rodas: &mut Rodas, f0: &[f64], h_explicit: f64) -> Option<f64> {
+        let h = HANDOVER_STEP_RATIO * h_explicit;
+        let room = (self.t_end - self.t) * self.dir;
+        let cap = self.h_max.min(self.sys.max_step_hint(self.t, &self.y, h));
+        if h.abs() > room || h.abs() > cap {
+            return None;
+        }
+        rodas.f0_mut().copy_from_slice(f0);
+        // A new point: the Jacobian of an earlier trial is stale.
+        rodas.restart();
+        let err = rodas.attempt(self.sys, self.t, &self.y, h, &self.tol, &mut self.stats);
+        (err <= 1.0).then_some(h)
+    }
+
+    /// RODAS from the current point to the end with first step `h`, `rodas` holding `f` at the
+    /// current point (and possibly its Jacobian); the switch is recorded in the statistics.
+    fn rodas_to_end(
+        &mut self,
+        rodas: &mut Rodas,
+        h: f64,
+        interrupt: Interrupt<'_>,
+    ) -> Result<Status, Failure> {
+        self.stats.switched_at = Some(self.t);
+        let stiff = self.opts.with_step_control_of(Method::Rodas);
+        match self.integrate(rodas, Rodas::controller(&stiff), h, false, interrupt) {
             Phase::Done(outcome) => outcome,
             Phase::Stiff { .. } => unreachable!("no switch was asked for"),
         }

@@ -1,0 +1,124 @@
+//! `method = auto` at DOP853's tolerances (`rtol <= 1e-9`) hands a stiff run over to RODAS only
+//! where RODAS's step at the tolerance is many times DOP853's stability-limited one (the trial
+//! step of `phases.rs`, `auto_tight`); a moderately stiff run stays DOP853, step for step.
+//!
+//! The oracle is the exact solution of the Prothero-Robinson problem (HNW II, Sec. IV.15),
+//! `y' = -lambda (y - cos t) - sin t`, `y = cos t + (y0 - 1) exp(-lambda t)`: a smooth solution
+//! with the eigenvalue `-lambda` around it, so that an explicit method's step is bounded by
+//! `6.1 / lambda` however little the solution changes.
+
+mod common;
+
+use common::run_steps;
+use stickslip::ode::{FailureKind, Method, Options, Status, System};
+
+struct ProtheroRobinson {
+    lambda: f64,
+}
+
+impl ProtheroRobinson {
+    fn exact(&self, y0: f64, t: f64) -> f64 {
+        t.cos() + (y0 - 1.0) * (-self.lambda * t).exp()
+    }
+}
+
+impl System for ProtheroRobinson {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        dydt[0] = -self.lambda * (y[0] - t.cos()) - t.sin();
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
+        jac[0] = -self.lambda;
+        true
+    }
+    fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt[0] = -self.lambda * t.sin() - t.cos();
+        true
+    }
+}
+
+const RTOL: f64 = 1e-10;
+const ATOL: f64 = 1e-13;
+const Y0: f64 = 2.0;
+const SPAN: (f64, f64) = (0.0, 10.0);
+
+fn opts(method: Method, max_steps: u64) -> Options {
+    Options {
+        rtol: vec![RTOL],
+        atol: vec![ATOL],
+        max_steps,
+        ..Options::for_method(method)
+    }
+}
+
+#[test]
+fn auto_at_a_tight_tolerance_hands_extreme_stiffness_over_to_rodas() {
+    // lambda = 1e6: DOP853 is held at h = 6.1e-6, 1.6 million steps for the 10 s, where RODAS
+    // needs a few thousand at rtol = 1e-10.
+    let sys = ProtheroRobinson { lambda: 1e6 };
+    let max_steps = 100_000;
+    let dop853 = run_steps(&sys, SPAN, &[Y0], &opts(Method::Dop853, max_steps));
+    assert!(
+        matches!(
+            dop853.outcome,
+            Err(ref f) if matches!(f.kind, FailureKind::MaxSteps { .. })
+        ),
+        "{:?}",
+        dop853.outcome
+    );
+    let auto = run_steps(&sys, SPAN, &[Y0], &opts(Method::Auto, max_steps));
+    eprintln!("auto: {}", auto.stats);
+    assert_eq!(auto.outcome, Ok(Status::Finished));
+    assert_eq!(auto.stats.method, Method::Dop853);
+    let t_switch = auto.stats.switched_at.expect("auto switched to RODAS");
+    // The transient exp(-1e6 t) is over after about 3e-5 s; the span opens 15 steps later.
+    assert!(t_switch < 1e-3, "switched at {t_switch}");
+    assert!(auto.stats.n_steps < 20_000, "{}", auto.stats);
+    let err = auto
+        .t
+        .iter()
+        .zip(&auto.y)
+        .map(|(&t, &y)| (y - sys.exact(Y0, t)).abs())
+        .fold(0.0, f64::max);
+    eprintln!("max error against the exact solution: {err:.1e}");
+    assert!(err < 1e-8, "max error {err:e}");
+}
+
+#[test]
+fn auto_at_a_tight_tolerance_keeps_dop853_through_moderate_stiffness() {
+    // lambda = 1e5: DOP853 is held at h = 6e-5 in stretches (236 000 steps), RODAS needs
+    // 71 000 steps at rtol = 1e-10, 3.3 times longer ones: fewer than the handover asks for
+    // (on the paper's model a RODAS step costs about 2.4 DOP853 steps), so the trial steps of
+    // ten times DOP853's fail and the run stays DOP853, with the same steps, values and stiff
+    // spans as DOP853 alone, plus the work of the trials.
+    let sys = ProtheroRobinson { lambda: 1e5 };
+    let auto = run_steps(&sys, SPAN, &[Y0], &opts(Method::Auto, 1_000_000));
+    let dop853 = run_steps(&sys, SPAN, &[Y0], &opts(Method::Dop853, 1_000_000));
+    eprintln!("auto: {}\ndop853: {}", auto.stats, dop853.stats);
+    assert_eq!(auto.outcome, Ok(Status::Finished));
+    assert_eq!(auto.stats.switched_at, None);
+    assert!(dop853.stats.n_stiff_steps > 0);
+    assert!(auto.stats.n_jac > 0, "no trial was made");
+    assert_eq!(auto.t, dop853.t);
+    assert_eq!(auto.y, dop853.y);
+    assert_eq!(auto.stiff_spans, dop853.stiff_spans);
+    assert_eq!(
+        (
+            auto.stats.n_steps,
+            auto.stats.n_accepted,
+            auto.stats.n_rejected
+        ),
+        (
+            dop853.stats.n_steps,
+            dop853.stats.n_accepted,
+            dop853.stats.n_rejected
+        )
+    );
+    // Each trial costs one RODAS attempt: five evaluations, one Jacobian, one LU.
+    assert_eq!(auto.stats.n_rhs, dop853.stats.n_rhs + 5 * auto.stats.n_jac);
+    assert_eq!(auto.stats.n_lu, auto.stats.n_jac);
+    let err = (auto.y[auto.y.len() - 1] - sys.exact(Y0, SPAN.1)).abs();
+    assert!(err < 1e-8, "error at the end {err:e}");
+}
