@@ -207,15 +207,19 @@ impl<S: System + ?Sized> Run<'_, S> {
             self.t = t_step_end;
             self.y.copy_from_slice(m.y_new());
             m.advance();
-            // With rates at the end, the values computed with them are the scan's end values
-            // too (the same function at the same exact `y_new`).
-            if end_rates {
-                std::mem::swap(&mut self.sw_prev, &mut self.sw_new);
-                std::mem::swap(&mut self.sw_rate_prev, &mut self.sw_rate_new);
-            } else {
-                self.sw_prev.copy_from_slice(self.sw_scan.end_values());
+            // A restart here (a surface met exactly at the step end) needs the values at the
+            // step's start to tell which functions crossed, and recomputes them afterwards.
+            if !restart {
+                // With rates at the end, the values computed with them are the scan's end
+                // values too (the same function at the same exact `y_new`).
+                if end_rates {
+                    std::mem::swap(&mut self.sw_prev, &mut self.sw_new);
+                    std::mem::swap(&mut self.sw_rate_prev, &mut self.sw_rate_new);
+                } else {
+                    self.sw_prev.copy_from_slice(self.sw_scan.end_values());
+                }
+                self.sw_rates = end_rates;
             }
-            self.sw_rates = end_rates;
             self.g_prev.copy_from_slice(self.ev_scan.end_values());
         } else {
             self.t = t_stop;
