@@ -221,20 +221,18 @@ def _scale_cases() -> list[Case]:
         Case(
             "masses-1e-3-long",
             "masses",
-            "every mass and inertia 1e-3 x default, 2 s with the default max_steps",
+            "every mass and inertia 1e-3 x default, 2 s with the default max_steps, atol 1e-12 "
+            "(an unstable seed below the default atol)",
             light,
             expect="TooManyStepsError",
             expect_variant={"rodas": "ok", "auto": "ok"},
             axes=("method", "friction"),
-            known_bugs={
-                "rodas": "rodas ends 1.2e-3 away from its rtol = 1e-9 run at rtol = 1e-6 (dop853 "
-                "1.8e-8, auto 3e-6), within its tolerances: the problem is ill-conditioned. The "
-                "light bobs leave their unstable hanging position, seeded by phi2_dot ~ 1e-8 rad/s "
-                "(below atol = 1e-9), growing like exp(300 t) until t = 0.076 s; rodas's 1e-10 "
-                "error in the seed shifts every later switch by 1e-5 s. phi2_dot(0) = 1e-10 "
-                "changes the end by 2e-2; rodas at atol = 1e-12 is 2e-5 off. dop853 and dopri5 "
-                "pass only because their steps are stability-limited there"
-            },
+            # atol below the default: the light bobs leave their unstable hanging position
+            # from a seed (phi2_dot ~ 1e-8 rad/s) below atol = 1e-9 that grows like exp(300 t)
+            # until t = 0.076 s, so the default atol lets a method misplace every later contact
+            # switch by 1e-5 s while meeting its tolerances (rodas did: 1.2e-3 off at the end;
+            # phi2_dot(0) = 1e-10 alone moves the end by 2e-2). The seed must be resolved.
+            options={"atol": 1e-12},
         ),
         Case("masses-1e3", "masses", "every mass and inertia 1e3 x default", heavy),
         Case(
