@@ -3,7 +3,9 @@
 //! code it replaced.
 
 use std::f64::consts::PI;
-use stickslip::model::{jacobian, rhs, rhs_and_jacobian, static_jacobian, Forces, Params};
+use stickslip::model::{
+    jacobian, rhs, rhs_and_jacobian, rhs_and_jacobian_flat, static_jacobian, Forces, Params,
+};
 
 const N: usize = 16;
 
@@ -299,5 +301,75 @@ fn generic_f64_path_reproduces_the_old_bits() {
             y[8] = p.v_dr;
         }
         assert_eq!(eval(&p, &y).map(f64::to_bits), golden);
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+
+/// Random parameters around the defaults (every stiffness, damping and the repulsion varied,
+/// `kappa_i = 0` and `mu = 0` included), so that the sparsity the compressed Jacobian relies on
+/// is tested beyond the paper's cases.
+fn random_params(rng: &mut Rng) -> Params {
+    let d = Params::default();
+    let mut f = |v: f64| v * rng.uniform(0.3, 3.0);
+    let mut p = Params {
+        k: f(d.k),
+        c: f(d.c),
+        k1x: f(d.k1x),
+        k2x: f(d.k2x),
+        c1x: f(d.c1x),
+        c2x: f(d.c2x),
+        kp1: f(d.kp1),
+        kp2: f(d.kp2),
+        cp1: f(d.cp1),
+        cp2: f(d.cp2),
+        m1: f(d.m1),
+        m2: f(d.m2),
+        M1: f(d.M1),
+        B2: f(d.B2),
+        k1y: f(d.k1y),
+        c2y: f(d.c2y),
+        k1: f(d.k1),
+        c2: f(d.c2),
+        delta1: f(d.delta1),
+        delta2: f(d.delta2),
+        v_dr: rng.uniform(-1.0, 1.0),
+        ..d
+    };
+    p.kappa1 = if rng.unit() < 0.2 { 0.0 } else { rng.uniform(0.0, 2.0) };
+    p.kappa2 = if rng.unit() < 0.2 { 0.0 } else { rng.uniform(0.0, 2.0) };
+    if rng.unit() < 0.2 {
+        p.mu1_st = 0.0;
+    }
+    p
+}
+
+/// The 10-seed Jacobian the stiff method uses against the 16-seed one: the structural zeros it
+/// assumes hold exactly at random states and parameters (slip, stick-range `|v_rel| < eps` and
+/// lost contact included), and every entry is the same number, since a shared seed only adds
+/// exact zeros to a derivative.
+#[test]
+fn compressed_jacobian_equals_the_full_one() {
+    let mut rng = Rng(0x51ed_2701_9e37_79b9);
+    for trial in 0..400 {
+        let p = random_params(&mut rng);
+        let mut y = smooth_state(&mut rng, &Params::default());
+        if trial % 4 == 1 {
+            // A stick-range velocity: tanh not saturated, the friction slope mu N / eps.
+            y[8] = p.v_dr - 0.3 * p.eps;
+            y[12] = p.v_dr + 0.7 * p.eps;
+        }
+        let (mut full, mut dydt) = ([[0.0; N]; N], [0.0; N]);
+        rhs_and_jacobian(&p, &y, &mut dydt, &mut full);
+        let (mut flat, mut dydt_flat) = ([0.0; N * N], [0.0; N]);
+        rhs_and_jacobian_flat(&p, &y, &mut dydt_flat, &mut flat);
+        assert_eq!(dydt, dydt_flat, "trial {trial}: value parts");
+        for i in 0..N {
+            for j in 0..N {
+                let (a, b) = (full[i][j], flat[i * N + j]);
+                // Equal as numbers (a structural zero may come out as -0.0 on one side).
+                assert!(a == b, "trial {trial}: J[{i}][{j}] full {a:e} vs compressed {b:e}");
+            }
+        }
     }
 }

@@ -52,6 +52,52 @@ pub fn rhs_and_jacobian(
     }
 }
 
+/// Seeds of the compressed Jacobian ([`rhs_and_jacobian_flat`]): one per column group.
+pub const N_SEEDS: usize = 10;
+
+/// The seed (column group) of state component `j` in [`rhs_and_jacobian_flat`].
+///
+/// Oscillator `i`'s pressing body and pendulum (`theta_i`, `phi_i`, `dx_i` and their rates) act
+/// only on oscillator `i`'s equations: Eq. (1)-(5) couple the two oscillators through `P` alone,
+/// which depends on `x1, x2, x1_dot, x2_dot`. So `theta1` and `theta2` never appear in the same
+/// row and can share a seed (Curtis, Powell & Reid, J. Inst. Maths Applics 13, 1974; Griewank &
+/// Walther 2008, Sec. 8.3), and so on for the five other such pairs; the four coupled states keep
+/// a seed each. Six shared and four single seeds: 10 instead of 16.
+#[inline]
+pub const fn seed_of(j: usize) -> usize {
+    let (q, rate) = (j % N_DOF, j / N_DOF);
+    let (osc, local) = (q / 4, q % 4);
+    if local == 0 {
+        2 * rate + osc
+    } else {
+        4 + 3 * rate + (local - 1)
+    }
+}
+
+/// Whether state component `j` belongs to the same oscillator as component `i` or is one of the
+/// coupled states (`x_i`, `x_i_dot`): where the compressed seed of `j` carries `d f_i / d y_j`.
+#[inline]
+const fn seen_by(i: usize, j: usize) -> bool {
+    let (qi, qj) = (i % N_DOF, j % N_DOF);
+    qj % 4 == 0 || qi / 4 == qj / 4
+}
+
+/// [`rhs_and_jacobian`] with the Jacobian written row-major into a flat `16 x 16` slice, from one
+/// evaluation on [`Dual<10>`] numbers (see [`seed_of`]): the same numbers as the 16 seeds give,
+/// for about 5/8 of the derivative arithmetic. This is what the stiff method calls every step.
+pub fn rhs_and_jacobian_flat(p: &Params, y: &[f64; N_STATES], dydt: &mut [f64], jac: &mut [f64]) {
+    let yd: [Dual<N_SEEDS>; N_STATES] = std::array::from_fn(|j| Dual::variable(y[j], seed_of(j)));
+    let mut fd = [Dual::<N_SEEDS>::ZERO; N_STATES];
+    rhs_generic(p, &yd, &mut fd);
+    let (dydt, jac) = (&mut dydt[..N_STATES], &mut jac[..N_STATES * N_STATES]);
+    for (i, (f, row)) in fd.iter().zip(jac.chunks_exact_mut(N_STATES)).enumerate() {
+        dydt[i] = f.v;
+        for (j, out) in row.iter_mut().enumerate() {
+            *out = if seen_by(i, j) { f.d[seed_of(j)] } else { 0.0 };
+        }
+    }
+}
+
 /// The accelerations of Eq. (1) at rest and their derivatives with respect to the positions.
 ///
 /// `q` holds the eight positions (`x1, theta1, phi1, dx1, x2, theta2, phi2, dx2`); the

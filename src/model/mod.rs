@@ -51,7 +51,7 @@ pub use forces::{
     block_loads, kinetic_coefficient, kinetic_friction, normal_forces, normal_forces_with_rates,
     BlockLoad, Forces,
 };
-pub use jacobian::{jacobian, rhs_and_jacobian, static_jacobian};
+pub use jacobian::{jacobian, rhs_and_jacobian, rhs_and_jacobian_flat, static_jacobian};
 pub use mode::{transitions, BlockMode, Mode, Transition, BLOCK_MODE_NAMES};
 pub use observables::{Observable, N_OBSERVABLES, OBSERVABLES, OBSERVABLE_NAMES};
 pub use params::{

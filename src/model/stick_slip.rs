@@ -8,7 +8,7 @@
 //! diverges) ends the run with a message instead of NaNs.
 
 use super::forces::{normal_forces, normal_forces_with_rates};
-use super::jacobian::jacobian;
+use super::jacobian::rhs_and_jacobian_flat;
 use super::params::{ParamError, Params};
 use super::real::Real;
 use super::rhs::rhs;
@@ -82,17 +82,14 @@ impl System for StickSlip {
         true
     }
 
-    /// The exact Jacobian of Eq. (1) by dual numbers ([`crate::model::jacobian()`]), for the
+    /// The exact Jacobian of Eq. (1) by dual numbers ([`rhs_and_jacobian_flat`]), for the
     /// stiff method.
     fn jacobian(&self, _t: f64, y: &[f64], jac: &mut [f64]) -> bool {
         let Ok(y) = <&[f64; N_STATES]>::try_from(y) else {
             return false;
         };
-        let mut rows = [[0.0; N_STATES]; N_STATES];
-        jacobian(&self.params, y, &mut rows);
-        for (dst, row) in jac.chunks_exact_mut(N_STATES).zip(&rows) {
-            dst.copy_from_slice(row);
-        }
+        let mut dydt = [0.0; N_STATES];
+        rhs_and_jacobian_flat(&self.params, y, &mut dydt, jac);
         true
     }
 
