@@ -91,8 +91,8 @@ fn auto_at_a_tight_tolerance_keeps_dop853_through_moderate_stiffness() {
     // lambda = 1e5: DOP853 is held at h = 6e-5 in stretches (236 000 steps), RODAS needs
     // 71 000 steps at rtol = 1e-10, 3.3 times longer ones: fewer than the handover asks for
     // (on the paper's model a RODAS step costs about 2.4 DOP853 steps), so the trial steps of
-    // ten times DOP853's fail and the run stays DOP853, with the same steps, values and stiff
-    // spans as DOP853 alone, plus the work of the trials.
+    // ten times DOP853's fail and the run stays DOP853, with the same steps, values, stiff
+    // spans and stiffness detections as DOP853 alone, plus the work of the trials.
     let sys = ProtheroRobinson { lambda: 1e5 };
     let auto = run_steps(&sys, SPAN, &[Y0], &opts(Method::Auto, 1_000_000));
     let dop853 = run_steps(&sys, SPAN, &[Y0], &opts(Method::Dop853, 1_000_000));
@@ -104,6 +104,11 @@ fn auto_at_a_tight_tolerance_keeps_dop853_through_moderate_stiffness() {
     assert_eq!(auto.t, dop853.t);
     assert_eq!(auto.y, dop853.y);
     assert_eq!(auto.stiff_spans, dop853.stiff_spans);
+    // And the same detections by Hairer's test.
+    assert_eq!(
+        (auto.stats.n_stiff, auto.stats.stiff_at),
+        (dop853.stats.n_stiff, dop853.stats.stiff_at)
+    );
     assert_eq!(
         (
             auto.stats.n_steps,

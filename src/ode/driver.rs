@@ -107,6 +107,8 @@ pub(super) struct Run<'a, S: System + ?Sized> {
     pub(super) next_time: usize,
     pub(super) stats: Stats,
     pub(super) spans: StiffSpans,
+    /// Hairer's stiffness test of the current explicit phase.
+    pub(super) stiff: StiffnessDetector,
     pub(super) t_out: Vec<f64>,
     pub(super) y_out: Vec<f64>,
     pub(super) records: Vec<EventRecord>,
@@ -151,6 +153,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             next_time: 0,
             stats: Stats::default(),
             spans: StiffSpans::default(),
+            stiff: StiffnessDetector::default(),
             t_out: Vec::new(),
             y_out: Vec::new(),
             records: vec![EventRecord::default(); events.len()],
@@ -219,7 +222,12 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         let (sys, opts) = (self.sys, self.opts);
         let limit = M::STIFF_LIMIT.unwrap_or(f64::INFINITY);
         let want_h_lambda = opts.stiffness_interval > 0 && M::STIFF_LIMIT.is_some();
-        let mut stiff = StiffnessDetector::with_limit(opts.stiffness_interval, limit);
+        // The detector lives in the run, so that a phase resumed with the same method (`auto`
+        // at tight tolerances, after a declined handover) keeps Hairer's count of consecutive
+        // stiff steps; a new method (a new limit) starts it afresh.
+        if self.stiff.limit() != limit {
+            self.stiff = StiffnessDetector::with_limit(opts.stiffness_interval, limit);
+        }
         let mut last = false;
         let mut non_finite = false;
         loop {
@@ -264,7 +272,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             self.stats.n_accepted += 1;
             let mut go_stiff = false;
             if let Some(h_lambda) = m.accept(sys, self.t, h, want_h_lambda, &mut self.stats) {
-                if stiff.due(self.stats.n_accepted) && stiff.record(h_lambda) {
+                if self.stiff.due(self.stats.n_accepted) && self.stiff.record(h_lambda) {
                     self.stats.n_stiff += 1;
                     self.stats.stiff_at.get_or_insert(self.t + h);
                     if opts.stop_on_stiffness {

@@ -43,6 +43,11 @@ impl StiffnessDetector {
     }
 
     /// Whether the test should run after the `n_accepted`-th accepted step.
+    /// The stability limit `|h lambda|` beyond which a step counts as stiff.
+    pub fn limit(&self) -> f64 {
+        self.limit
+    }
+
     pub fn due(&self, n_accepted: u64) -> bool {
         self.interval > 0 && (n_accepted % self.interval == 0 || self.positive > 0)
     }
