@@ -13,7 +13,7 @@
 //! needed (dense output, an output time, a crossing to locate). A run without those costs exactly
 //! what `dop853.f` with `IOUT = 1` costs.
 
-use super::step::Dop853Work;
+use super::step::{stages, sum_at, weights, Dop853Work, Pattern};
 use super::tableau::Dop853Tableau;
 use crate::ode::interpolant::{DenseKind, Interpolant};
 
@@ -51,40 +51,72 @@ impl Dop853Segment {
         let n = y.len();
         self.t0 = t0;
         self.h = h;
-        self.complete = false;
-        let (r1, rest) = self.r.split_at_mut(n);
-        let (r2, rest) = rest.split_at_mut(n);
-        let (r3, rest) = rest.split_at_mut(n);
-        let (r4, high) = rest.split_at_mut(n);
-        let f0 = &work.k[0];
-        for i in 0..n {
-            let ydiff = work.y_new[i] - y[i];
-            let bspl = h * f0[i] - ydiff;
-            r1[i] = y[i];
-            r2[i] = ydiff;
-            r3[i] = bspl;
-            r4[i] = ydiff - h * f1[i] - bspl;
+        hermite(h, y, &work.y_new, &work.k[0], f1, &mut self.r[..4 * n]);
+        // r5..r8 are zero unless the previous segment was completed (`new` zeroes them): most
+        // steps skip rewriting them.
+        if self.complete {
+            self.r[4 * n..].fill(0.0);
+            self.complete = false;
         }
-        high.fill(0.0);
     }
 
     /// Fills `r5..r8` from all 16 stages (`work.k[13..16]` computed by
     /// [`super::step::dense_stages`]), making the segment order 7.
+    ///
+    /// `dop853.f` forms each `h (d_k1 K1 + d_k6 K6 + ... + d_k16 K16)` in two parts (labels 62
+    /// and 63: the terms of the step's stages, then those of stages 13-16 added on); both are
+    /// one sum over the stages in order, written out here over its twelve terms like the step's
+    /// stages, for the four coefficients at once so that each stage value is loaded once.
     pub fn complete(&mut self, tab: &Dop853Tableau, work: &Dop853Work) {
         let n = work.y_new.len();
         let h = self.h;
-        for (row, block) in tab.d.iter().zip(self.r[4 * n..].chunks_exact_mut(n)) {
-            for (i, out) in block.iter_mut().enumerate() {
-                let mut acc = 0.0;
-                for (dj, kj) in row.iter().zip(&work.k) {
-                    if *dj != 0.0 {
-                        acc += dj * kj[i];
-                    }
-                }
-                *out = h * acc;
-            }
-        }
+        let cols = Pattern::D;
+        let kk = stages(&work.k, cols, n);
+        let w = [
+            weights(&tab.d[0], cols),
+            weights(&tab.d[1], cols),
+            weights(&tab.d[2], cols),
+            weights(&tab.d[3], cols),
+        ];
+        high_coeffs(h, &w, &kk, &mut self.r[4 * n..]);
         self.complete = true;
+    }
+}
+
+/// `r_m[i] = h sum_j w_m[j] k_j[i]` (left to right) for the four blocks `r = [r5 r6 r7 r8]`;
+/// `r` is a `&mut` argument of its own so that the compiler knows it aliases no stage.
+#[inline(always)]
+fn high_coeffs(h: f64, w: &[[f64; 12]; 4], k: &[&[f64]; 12], r: &mut [f64]) {
+    let n = k[0].len();
+    let (r5, rest) = r.split_at_mut(n);
+    let (r6, rest) = rest.split_at_mut(n);
+    let (r7, r8) = rest.split_at_mut(n);
+    let (r7, r8) = (&mut r7[..n], &mut r8[..n]);
+    for i in 0..n {
+        r5[i] = h * sum_at(&w[0], k, i);
+        r6[i] = h * sum_at(&w[1], k, i);
+        r7[i] = h * sum_at(&w[2], k, i);
+        r8[i] = h * sum_at(&w[3], k, i);
+    }
+}
+
+/// `r1..r4` of `dop853.f`'s dense output (`CONT(1..4N)`, label 63 and before): `y0`, `y1 - y0`,
+/// `h f0 - (y1 - y0)`, `(y1 - y0) - h f1 - (h f0 - (y1 - y0))`, into `r = [r1 r2 r3 r4]`.
+#[inline(always)]
+fn hermite(h: f64, y: &[f64], y_new: &[f64], f0: &[f64], f1: &[f64], r: &mut [f64]) {
+    let n = y.len();
+    let (y_new, f0, f1) = (&y_new[..n], &f0[..n], &f1[..n]);
+    let (r1, rest) = r.split_at_mut(n);
+    let (r2, rest) = rest.split_at_mut(n);
+    let (r3, r4) = rest.split_at_mut(n);
+    let (r3, r4) = (&mut r3[..n], &mut r4[..n]);
+    for i in 0..n {
+        let ydiff = y_new[i] - y[i];
+        let bspl = h * f0[i] - ydiff;
+        r1[i] = y[i];
+        r2[i] = ydiff;
+        r3[i] = bspl;
+        r4[i] = ydiff - h * f1[i] - bspl;
     }
 }
 
