@@ -179,6 +179,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--scaling", action="store_true", help="thread scaling only")
+    parser.add_argument("--ensemble", action="store_true", help="the ensemble rows only")
     parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS")
     parser.add_argument("--peak-child", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -196,7 +197,15 @@ def main() -> None:
         if args.markdown:
             print(markdown_scaling(results))
         return
-    results["ensemble"] = [ensemble(10.0), ensemble(100.0)]
+    # 20 s is the span of every other benchmark of the Fig. 5 case (issues 2 and 4); 100 s is
+    # the figure's own.
+    results["ensemble"] = [ensemble(10.0), ensemble(20.0), ensemble(100.0)]
+    if args.ensemble:
+        results["load_after"] = os.getloadavg()
+        print(json.dumps(results, indent=1))
+        if args.markdown:
+            print("\n".join(markdown_ensemble(results)))
+        return
     results.update(scaling())
     results["dask"] = dask_overhead(256, 1.0)
     results["memory"] = {str(k): peak_memory_mb(k) for k in (1_000, 10_000, 100_000)}
@@ -222,17 +231,26 @@ def markdown_scaling(r: dict) -> str:
     )
 
 
+def markdown_ensemble(r: dict) -> list[str]:
+    """The ensemble rows: 10 s, 20 s (the benchmarks' span) and 100 s (the figure's)."""
+    e10, e20, e100 = r["ensemble"]
+    return [
+        f"| Fig. 5 ensemble, 64 x kappa in [0.3, 1], rtol 1e-6, t = 0..10 s | "
+        f"{e10['ms_per_trajectory']:.2f} ms per trajectory wall (2 threads); "
+        f"{e10['cpu_ms_per_trajectory']:.2f} ms CPU |",
+        f"| same, t = 0..20 s (the span of the other benchmarks) | "
+        f"{e20['ms_per_trajectory']:.2f} ms wall; {e20['cpu_ms_per_trajectory']:.2f} ms CPU |",
+        f"| same, t = 0..100 s (the figure's span) | {e100['ms_per_trajectory']:.2f} ms wall; "
+        f"{e100['cpu_ms_per_trajectory']:.2f} ms CPU per trajectory |",
+    ]
+
+
 def markdown(r: dict) -> str:
-    e10, e100 = r["ensemble"]
     d, m = r["dask"], r["memory"]
     rows = [
         "| measure | figure |",
         "|---|---|",
-        f"| Fig. 5 ensemble, 64 x kappa in [0.3, 1], rtol 1e-6, t = 0..10 s | "
-        f"{e10['ms_per_trajectory']:.2f} ms per trajectory wall (2 threads); "
-        f"{e10['cpu_ms_per_trajectory']:.2f} ms CPU |",
-        f"| same, t = 0..100 s (the figure's span) | {e100['ms_per_trajectory']:.2f} ms wall; "
-        f"{e100['cpu_ms_per_trajectory']:.2f} ms CPU per trajectory |",
+        *markdown_ensemble(r),
         markdown_scaling(r),
         f"| Dask LocalCluster (2 processes x 1 thread), {d['points']} points, chunks of 16 | "
         f"{d['dask_s']:.2f} s vs {d['local_s']:.2f} s local: "

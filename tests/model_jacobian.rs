@@ -336,8 +336,16 @@ fn random_params(rng: &mut Rng) -> Params {
         v_dr: rng.uniform(-1.0, 1.0),
         ..d
     };
-    p.kappa1 = if rng.unit() < 0.2 { 0.0 } else { rng.uniform(0.0, 2.0) };
-    p.kappa2 = if rng.unit() < 0.2 { 0.0 } else { rng.uniform(0.0, 2.0) };
+    p.kappa1 = if rng.unit() < 0.2 {
+        0.0
+    } else {
+        rng.uniform(0.0, 2.0)
+    };
+    p.kappa2 = if rng.unit() < 0.2 {
+        0.0
+    } else {
+        rng.uniform(0.0, 2.0)
+    };
     if rng.unit() < 0.2 {
         p.mu1_st = 0.0;
     }
@@ -368,7 +376,10 @@ fn compressed_jacobian_equals_the_full_one() {
             for j in 0..N {
                 let (a, b) = (full[i][j], flat[i * N + j]);
                 // Equal as numbers (a structural zero may come out as -0.0 on one side).
-                assert!(a == b, "trial {trial}: J[{i}][{j}] full {a:e} vs compressed {b:e}");
+                assert!(
+                    a == b,
+                    "trial {trial}: J[{i}][{j}] full {a:e} vs compressed {b:e}"
+                );
             }
         }
     }

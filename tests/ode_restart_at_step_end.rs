@@ -27,11 +27,18 @@ impl System for Bouncer {
         1
     }
     fn switches(&self, _t: f64, y: &[f64], out: &mut [f64]) {
-        out[0] = if self.dir.get() > 0.0 { 1.0 - y[0] } else { y[0] };
+        out[0] = if self.dir.get() > 0.0 {
+            1.0 - y[0]
+        } else {
+            y[0]
+        };
     }
     fn on_switch(&self, _index: usize, sign: i32, _t: f64, _y: &mut [f64]) {
         // The distance ahead only falls through zero at a wall.
-        assert_eq!(sign, -1, "the distance to the wall ahead can only fall through zero");
+        assert_eq!(
+            sign, -1,
+            "the distance to the wall ahead can only fall through zero"
+        );
         self.dir.set(-self.dir.get());
         self.turns.set(self.turns.get() + 1);
     }
@@ -67,13 +74,26 @@ fn every_restart_turns_the_point_around() {
                 ..Options::default()
             };
             let out = Output::Steps;
-            let sol = solve(&sys, (0.0, t_end), &[y0], &opts, &out, &[], false, &mut || false)
-                .expect("valid input");
+            let sol = solve(
+                &sys,
+                (0.0, t_end),
+                &[y0],
+                &opts,
+                &out,
+                &[],
+                false,
+                &mut || false,
+            )
+            .expect("valid input");
             let what = format!("{method:?} rtol {rtol:e}");
             assert!(sol.outcome.is_ok(), "{what}: {:?}", sol.outcome);
             // Walls at 1 (t = 0.7, 2.7, ...) and 0 (t = 1.7, 3.7, ...): ten within 10 s.
             assert_eq!(sol.stats.n_switches, 10, "{what}: restarts");
-            assert_eq!(sys.turns.get(), sol.stats.n_switches, "{what}: on_switch calls");
+            assert_eq!(
+                sys.turns.get(),
+                sol.stats.n_switches,
+                "{what}: on_switch calls"
+            );
             for (t, y) in sol.t.iter().zip(&sol.y) {
                 let e = (y - exact(*t, y0)).abs();
                 assert!(e < 1e-9, "{what}: y({t}) = {y}, exact {}", exact(*t, y0));
