@@ -11,7 +11,7 @@ use super::dense::DenseSegment;
 use super::method::Method;
 use super::options::Options;
 use super::stats::Stats;
-use super::step::{rk_step_with_error, StepWork, Tolerances};
+use super::step::{error_norm, rk_step, StepWork, Tolerances};
 use super::stepper::Stepper;
 use super::stiffness::{h_lambda, STABILITY_LIMIT};
 use super::system::System;
@@ -69,8 +69,9 @@ impl Stepper for Dopri5 {
         tol: &Tolerances,
         stats: &mut Stats,
     ) -> f64 {
+        rk_step(sys, &DOPRI5, t, y, h, &mut self.work);
         stats.n_rhs += (N_STAGES - 1) as u64;
-        rk_step_with_error(sys, &DOPRI5, t, y, h, &mut self.work, tol)
+        error_norm(&DOPRI5, h, y, &mut self.work, tol)
     }
 
     #[inline]

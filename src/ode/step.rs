@@ -19,8 +19,6 @@ pub struct StepWork {
     pub y_new: Vec<f64>,
     /// The scaled error estimate `h sum_j e_j k_j[i] / sk_i` of the last step.
     pub err: Vec<f64>,
-    /// The error weights `1 / sk_i` of the last step (see [`rk_step_with_error`]).
-    pub weight: Vec<f64>,
 }
 
 impl StepWork {
@@ -31,7 +29,6 @@ impl StepWork {
             y_stage: vec![0.0; n],
             y_new: vec![0.0; n],
             err: vec![0.0; n],
-            weight: vec![0.0; n],
         }
     }
 }
@@ -49,20 +46,6 @@ impl StepWork {
 /// per stage leaves loops without branches or bounds checks, which the compiler unrolls and
 /// vectorises; the FSAL row skips its zero weight `b_2` as `dopri5.f` does.
 pub fn rk_step<S: System + ?Sized>(
-    sys: &S,
-    tab: &Tableau,
-    t: f64,
-    y: &[f64],
-    h: f64,
-    work: &mut StepWork,
-) {
-    rk_stages(sys, tab, t, y, h, work);
-    sys.rhs(t + h, &work.y_new, &mut work.k[N_STAGES - 1]);
-}
-
-/// The stages of [`rk_step`] up to `y_new`, without the last (FSAL) evaluation.
-#[inline(always)]
-fn rk_stages<S: System + ?Sized>(
     sys: &S,
     tab: &Tableau,
     t: f64,
@@ -100,31 +83,7 @@ fn rk_stages<S: System + ?Sized>(
         let k6 = [&k[0], &k[1], &k[2], &k[3], &k[4], &k[5]];
         stage::<6>(y, h, row(b), k6, y_new);
     }
-}
-
-/// [`rk_step`] and [`error_norm`] in one: the error weights `1 / sk_i` depend on `y_new` only,
-/// so they are computed before the last evaluation `f(t + h, y_new)` instead of after it, and
-/// the error norm that follows that evaluation multiplies instead of dividing. The chain from
-/// the last stage to the next step size (error sum, norm, controller) is the part of a step
-/// that nothing else overlaps; this shortens it by the latency of a division.
-pub fn rk_step_with_error<S: System + ?Sized>(
-    sys: &S,
-    tab: &Tableau,
-    t: f64,
-    y: &[f64],
-    h: f64,
-    work: &mut StepWork,
-    tol: &Tolerances,
-) -> f64 {
-    rk_stages(sys, tab, t, y, h, work);
-    let n = y.len();
-    error_weights(y, work, tol);
-    sys.rhs(t + h, &work.y_new, &mut work.k[N_STAGES - 1]);
-    error_sum(tab, work, n);
-    let StepWork {
-        y_new, err, weight, ..
-    } = work;
-    weighted_rms(h, &y_new[..n], &mut err[..n], &weight[..n])
+    sys.rhs(t + h, y_new, &mut k[N_STAGES - 1]);
 }
 
 /// The first `M` coefficients of a row of `a`.
@@ -182,40 +141,10 @@ impl Tolerances {
 /// Hairer's error norm of the step: the RMS over components of
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
 /// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the scaled errors
-/// `h sum_j e_j k_j[i] / sk_i`. [`rk_step_with_error`] computes the same in one with the step.
-///
-/// Each `err_i` is summed over the stages left to right as `dopri5.f` sums it, then multiplied
-/// by the weight `1 / sk_i` (`dopri5.f` divides: the two differ by rounding). The squares are
-/// summed in [`LANES`] interleaved partial sums instead of one running sum: a single chain of
-/// 16 dependent additions is the longest latency of the step end, and the order of a sum of
-/// squares (all positive) changes the norm by rounding only, an ulp or two, as scipy's
-/// `norm(x) / sqrt(n)` differs from `dopri5.f`'s loop (the step counts of
-/// `tests/dopri5_reference.rs` are the same either way).
+/// `h sum_j e_j k_j[i] / sk_i`.
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
-    error_weights(y, work, tol);
-    error_sum(tab, work, n);
-    let StepWork {
-        y_new, err, weight, ..
-    } = work;
-    weighted_rms(h, &y_new[..n], &mut err[..n], &weight[..n])
-}
-
-/// `work.weight = 1 / sk` with `sk_i = atol_i + rtol_i max(|y_i|, |y_new_i|)`.
-#[inline(always)]
-fn error_weights(y: &[f64], work: &mut StepWork, tol: &Tolerances) {
-    let n = y.len();
-    let (y_new, w) = (&work.y_new[..n], &mut work.weight[..n]);
-    let (rtol, atol) = (&tol.rtol[..n], &tol.atol[..n]);
-    for i in 0..n {
-        w[i] = 1.0 / (atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs()));
-    }
-}
-
-/// `work.err = sum_j e_j k_j`, the unscaled error estimate of the step divided by `h`.
-#[inline(always)]
-fn error_sum(tab: &Tableau, work: &mut StepWork, n: usize) {
-    let StepWork { k, err, .. } = work;
+    let StepWork { k, y_new, err, .. } = work;
     let e = &tab.e;
     // `dopri5.f`'s sum E1 K1 + E3 K3 + ... + E7 K7, skipping its zero weight E2.
     if e[1] == 0.0 {
@@ -233,39 +162,17 @@ fn error_sum(tab: &Tableau, work: &mut StepWork, n: usize) {
             *o = sum_at(e, &kk, i);
         }
     }
-}
-
-/// Partial sums of [`weighted_rms`]: two SSE2 registers' worth, enough to hide the latency of
-/// an addition behind the next components (the final sum below is written for four).
-const LANES: usize = 4;
-
-/// `sqrt(mean((h e_i w_i)^2))`, leaving the scaled errors in `e`; infinite if `y_new`
-/// overflowed (a component at infinity would otherwise pass the test, `e_i / inf = 0`).
-#[inline]
-fn weighted_rms(h: f64, y_new: &[f64], e: &mut [f64], w: &[f64]) -> f64 {
-    let n = y_new.len();
-    let (e, w) = (&mut e[..n], &w[..n]);
-    let mut acc = [0.0; LANES];
-    let mut overflow = false;
-    let full = n - n % LANES;
-    for base in (0..full).step_by(LANES) {
-        for (lane, a) in acc.iter_mut().enumerate() {
-            let i = base + lane;
-            let r = h * e[i] * w[i];
-            e[i] = r;
-            *a += r * r;
-            overflow |= y_new[i].abs() == f64::INFINITY;
-        }
-    }
-    for i in full..n {
-        let r = h * e[i] * w[i];
-        e[i] = r;
-        acc[i - full] += r * r;
-        overflow |= y_new[i].abs() == f64::INFINITY;
-    }
-    if overflow {
+    let (y_new, rtol, atol) = (&y_new[..n], &tol.rtol[..n], &tol.atol[..n]);
+    // A component that overflowed would pass the test (err_i / inf = 0): not finite.
+    if y_new.iter().any(|v| v.is_infinite()) {
         return f64::INFINITY;
     }
-    let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    // The scaled errors first, in a loop the compiler vectorises (divisions included), then
+    // their squares summed in component order as dopri5.f sums them.
+    for i in 0..n {
+        let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
+        err[i] = h * err[i] / sk;
+    }
+    let sum = err[..n].iter().fold(0.0, |acc, r| acc + r * r);
     (sum / n as f64).sqrt()
 }
