@@ -50,15 +50,30 @@ impl RodasSegment {
         let (r3, r4) = rest.split_at_mut(n);
         r1.copy_from_slice(y);
         r2.copy_from_slice(y_new);
-        for i in 0..n {
-            let (mut q1, mut q2) = (0.0, 0.0);
-            for (j, uj) in u.iter().enumerate() {
-                q1 += tab.dense[0][j] * uj[i];
-                q2 += tab.dense[1][j] * uj[i];
-            }
-            r3[i] = q1;
-            r4[i] = q2;
+        dense_sums(r3, r4, &tab.dense, u);
+    }
+}
+
+/// `q_k = sum_j dense_kj u_j` (`k = 1, 2`), summed over `j` in order for each component from
+/// zero, as `rodas.f`. A function of its own so that the compiler knows the outputs not to overlap
+/// the stages, and keeps the sums in registers across the stages.
+#[inline(always)]
+fn dense_sums(
+    q1: &mut [f64],
+    q2: &mut [f64],
+    dense: &[[f64; N_STAGES]; 2],
+    u: &[Vec<f64>; N_STAGES],
+) {
+    let n = q1.len();
+    let u: [&[f64]; N_STAGES] = std::array::from_fn(|j| &u[j][..n]);
+    for (i, (a, b)) in q1.iter_mut().zip(q2.iter_mut()).enumerate() {
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for (j, uj) in u.iter().enumerate() {
+            s1 += dense[0][j] * uj[i];
+            s2 += dense[1][j] * uj[i];
         }
+        *a = s1;
+        *b = s2;
     }
 }
 

@@ -13,20 +13,33 @@
 //!   `IJOB = 5`). An 8 x 8 factorisation instead of a 16 x 16 one is about 8 times fewer flops,
 //!   a solve about 3 times fewer. The structure is read off the Jacobian (exact zeros and ones),
 //!   so no system has to declare it; any other Jacobian takes the full path.
-//! * **No overhead**: the factors live in one reused buffer (no allocation, no copy of a
-//!   factorisation object per attempt), and for the model's dimension the compiler sees the size
-//!   as a constant (`FIXED`, `FIXED / 2`), so the short loops are unrolled.
+//! * **No overhead**: the Jacobian is loaded once per step ([`WMatrix::load`]: the structure test,
+//!   the blocks copied column-major) and `W` factored from that copy for every attempt; the
+//!   factors live in reused buffers (no allocation, no copy of a factorisation object per
+//!   attempt); and for the model's dimension the compiler sees the size as a constant (`FIXED`,
+//!   `FIXED / 2`, the elimination steps written out), so the short loops are unrolled.
 //!
 //! The elimination itself is nalgebra's `LU` (which this file replaced) operation for operation,
 //! so the full path is bitwise the same as before: right-looking Gaussian elimination by columns
 //! (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1), pivot the first entry of
 //! largest magnitude in the column, multipliers `a_ri * (1 / pivot)`, updates `a_rk - a_ik l_r`;
 //! forward substitution by columns with the unit lower factor, back substitution by columns.
+//!
+//! What is left of a solve's cost is the chain of eight dependent divisions of the back
+//! substitution. Multiplying by stored reciprocals instead would shorten it, but changes the
+//! rounding, and on the paper's model that alone changes the step sequence (at `rtol = 1e-6` on
+//! the Fig. 11 case, 5593 attempts became 5583): every operation here is kept as it was, and
+//! `tests/ode_rodas_step_bitwise.rs` checks the step bit for bit against the plain loops.
 
 /// The dimension specialised at compile time: the paper's 16 states.
 const FIXED: usize = 16;
 
 /// An LU factorisation of `W = fac I - J`, reused for every solve of a step.
+///
+/// The Jacobian is [loaded](WMatrix::load) once per step (its structure tested, its blocks
+/// stored column-major) and `W` [factored](WMatrix::factor_loaded) for every attempt from that
+/// copy: a rejection changes `fac` only, as in `rodas.f`, where `DECOMR` reads `FJAC` anew but
+/// `FJAC` itself is kept.
 #[derive(Debug, Clone)]
 pub struct WMatrix {
     n: usize,
@@ -35,12 +48,27 @@ pub struct WMatrix {
     lu: Vec<f64>,
     /// Row interchanges: at elimination step `i`, row `i` was swapped with row `perm[i] >= i`.
     perm: Vec<usize>,
-    /// Second-order path: `J21` (row-major `n/2 x n/2`) for the solves.
-    j21: Vec<f64>,
+    /// The loaded Jacobian, column-major: `J` itself (`n x n`, full path), or `J21` then `J22`
+    /// (`m x m` each, `m = n / 2`, second-order path). Column-major so that forming `W` or `E`
+    /// and the products with `J21` run down contiguous columns.
+    blocks: Vec<f64>,
+    /// What [`WMatrix::load`] found.
+    loaded: Loaded,
     /// `fac` of the last factorisation.
     fac: f64,
-    /// How the last [`WMatrix::factor`] went.
+    /// How the last factorisation went.
     state: Factored,
+}
+
+/// What the loaded Jacobian allows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Loaded {
+    /// Nothing loaded, or a Jacobian with a non-finite entry: every factorisation fails.
+    Unusable,
+    /// A general Jacobian: `W` is factored as a whole.
+    Full,
+    /// The second-order structure `[[0, I], [J21, J22]]`.
+    SecondOrder,
 }
 
 /// Which factorisation [`WMatrix`] holds.
@@ -61,7 +89,8 @@ impl WMatrix {
             n,
             lu: vec![0.0; n * n],
             perm: vec![0; n],
-            j21: vec![0.0; (n / 2) * (n / 2)],
+            blocks: vec![0.0; n * n],
+            loaded: Loaded::Unusable,
             fac: 0.0,
             state: Factored::No,
         }
@@ -69,7 +98,26 @@ impl WMatrix {
 
     /// Factors `fac I - J` for the row-major Jacobian `jac` (`n * n`); returns `false` if the
     /// matrix is singular (or not finite), in which case the step must be retried smaller.
+    /// The same as [`WMatrix::load`] followed by [`WMatrix::factor_loaded`].
     pub fn factor(&mut self, jac: &[f64], fac: f64) -> bool {
+        self.load(jac);
+        self.factor_loaded(fac)
+    }
+
+    /// Takes the row-major Jacobian `jac` (`n * n`) for the factorisations to come: tests its
+    /// structure and keeps the blocks they need.
+    pub fn load(&mut self, jac: &[f64]) {
+        self.state = Factored::No;
+        self.loaded = if self.n == FIXED {
+            load_into(&mut self.blocks, jac, FIXED)
+        } else {
+            load_dyn(&mut self.blocks, jac, self.n)
+        };
+    }
+
+    /// Factors `fac I - J` for the Jacobian of the last [`WMatrix::load`]; returns `false` if
+    /// the matrix is singular (or not finite), in which case the step must be retried smaller.
+    pub fn factor_loaded(&mut self, fac: f64) -> bool {
         self.state = Factored::No;
         // A zero `fac` (an infinite step) would divide by zero in the second-order path.
         if !fac.is_finite() || fac == 0.0 {
@@ -77,35 +125,27 @@ impl WMatrix {
         }
         let n = self.n;
         self.fac = fac;
-        // The structure test compares with exact zeros and ones, so those rows are finite; the
-        // second-order path checks the rest through `E`, which is not finite if they are not.
-        let ok = if second_order(jac, n) {
-            self.state = Factored::SecondOrder;
-            let m = n / 2;
-            if n == FIXED {
-                factor_reduced(
-                    &mut self.lu,
-                    &mut self.perm,
-                    &mut self.j21,
-                    jac,
-                    fac,
-                    FIXED / 2,
-                )
-            } else {
-                factor_reduced_dyn(&mut self.lu, &mut self.perm, &mut self.j21, jac, fac, m)
+        let (ok, state) = match self.loaded {
+            Loaded::Unusable => (false, Factored::No),
+            Loaded::SecondOrder => {
+                let ok = if n == FIXED {
+                    factor_reduced(&mut self.lu, &mut self.perm, &self.blocks, fac, FIXED / 2)
+                } else {
+                    factor_reduced_dyn(&mut self.lu, &mut self.perm, &self.blocks, fac, n / 2)
+                };
+                (ok, Factored::SecondOrder)
             }
-        } else if jac.iter().any(|v| !v.is_finite()) {
-            false
-        } else {
-            self.state = Factored::Full;
-            if n == FIXED {
-                factor_in_place(&mut self.lu, &mut self.perm, jac, fac, FIXED)
-            } else {
-                factor_dyn(&mut self.lu, &mut self.perm, jac, fac, n)
+            Loaded::Full => {
+                let ok = if n == FIXED {
+                    factor_in_place(&mut self.lu, &mut self.perm, &self.blocks, fac, FIXED)
+                } else {
+                    factor_dyn(&mut self.lu, &mut self.perm, &self.blocks, fac, n)
+                };
+                (ok, Factored::Full)
             }
         };
-        if !ok {
-            self.state = Factored::No;
+        if ok {
+            self.state = state;
         }
         ok
     }
@@ -114,34 +154,92 @@ impl WMatrix {
     ///
     /// # Panics
     ///
-    /// If called before a successful [`WMatrix::factor`].
+    /// If called before a successful factorisation.
     pub fn solve(&self, b: &mut [f64]) {
+        let lu = Lu {
+            lu: &self.lu,
+            perm: &self.perm,
+        };
         match (self.state, self.n == FIXED) {
             (Factored::No, _) => panic!("WMatrix::solve before a successful factor"),
-            (Factored::Full, true) => solve_in_place(&self.lu, &self.perm, b, FIXED),
-            (Factored::Full, false) => solve_dyn(&self.lu, &self.perm, b, self.n),
+            (Factored::Full, true) => substitute(&lu, b, FIXED),
+            (Factored::Full, false) => solve_dyn(&lu, b, self.n),
             (Factored::SecondOrder, true) => {
-                solve_reduced(&self.lu, &self.perm, &self.j21, self.fac, b, FIXED / 2)
+                solve_reduced(&lu, &self.blocks, self.fac, b, FIXED / 2)
             }
             (Factored::SecondOrder, false) => {
-                solve_reduced_dyn(&self.lu, &self.perm, &self.j21, self.fac, b, self.n / 2)
+                solve_reduced_dyn(&lu, &self.blocks, self.fac, b, self.n / 2)
             }
         }
     }
 }
 
+/// The factors of [`eliminate`], for the substitutions.
+struct Lu<'a> {
+    lu: &'a [f64],
+    perm: &'a [usize],
+}
+
+/// Whether every value is finite, without an early exit (which would keep the loop scalar).
+#[inline]
+fn all_finite(xs: &[f64]) -> bool {
+    xs.iter().fold(true, |ok, v| ok & v.is_finite())
+}
+
+/// [`load_into`] for a dimension known only at run time.
+#[inline(never)]
+fn load_dyn(blocks: &mut [f64], jac: &[f64], n: usize) -> Loaded {
+    load_into(blocks, jac, n)
+}
+
+/// The body of [`WMatrix::load`]: the structure of the row-major `n x n` Jacobian, and its
+/// blocks copied column-major into `blocks`.
+#[inline(always)]
+fn load_into(blocks: &mut [f64], jac: &[f64], n: usize) -> Loaded {
+    let jac = &jac[..n * n];
+    let blocks = &mut blocks[..n * n];
+    // The structure test compares with exact zeros and ones, so those rows are finite; the
+    // second-order path checks the rest through `E`, which is not finite if they are not.
+    if second_order(jac, n) {
+        let m = n / 2;
+        let (j21, j22) = blocks[..2 * m * m].split_at_mut(m * m);
+        for (r, row) in jac[m * n..].chunks_exact(n).enumerate() {
+            for c in 0..m {
+                j21[c * m + r] = row[c];
+                j22[c * m + r] = row[m + c];
+            }
+        }
+        Loaded::SecondOrder
+    } else if all_finite(jac) {
+        for (r, row) in jac.chunks_exact(n).enumerate() {
+            for (c, &v) in row.iter().enumerate() {
+                blocks[c * n + r] = v;
+            }
+        }
+        Loaded::Full
+    } else {
+        Loaded::Unusable
+    }
+}
+
 /// Whether the row-major `n x n` Jacobian has the second-order structure `[[0, I], [J21, J22]]`
-/// (exactly: a system whose first half of the equations is `y_i' = y_{i+n/2}`).
+/// (exactly: a system whose first half of the equations is `y_i' = y_{i+n/2}`). Every entry of
+/// the first half is compared, without an early exit, so that for a constant `n` the test is a
+/// few vector compares rather than a chain of branches.
+#[inline(always)]
 fn second_order(jac: &[f64], n: usize) -> bool {
     let m = n / 2;
     if n == 0 || n % 2 != 0 {
         return false;
     }
-    jac[..m * n].chunks_exact(n).enumerate().all(|(i, row)| {
-        row.iter()
-            .enumerate()
-            .all(|(j, &v)| v == if j == m + i { 1.0 } else { 0.0 })
-    })
+    let mut off = false;
+    for (i, row) in jac[..m * n].chunks_exact(n).enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            // `!=` is true for a NaN too: a NaN is off the structure.
+            off |= v != if j == m + i { 1.0 } else { 0.0 };
+        }
+    }
+    !off
 }
 
 /// [`factor_reduced`] for a dimension known only at run time.
@@ -149,45 +247,36 @@ fn second_order(jac: &[f64], n: usize) -> bool {
 fn factor_reduced_dyn(
     lu: &mut [f64],
     perm: &mut [usize],
-    j21: &mut [f64],
-    jac: &[f64],
+    blocks: &[f64],
     fac: f64,
     m: usize,
 ) -> bool {
-    factor_reduced(lu, perm, j21, jac, fac, m)
+    factor_reduced(lu, perm, blocks, fac, m)
 }
 
 /// [`solve_reduced`] for a dimension known only at run time.
 #[inline(never)]
-fn solve_reduced_dyn(lu: &[f64], perm: &[usize], j21: &[f64], fac: f64, b: &mut [f64], m: usize) {
-    solve_reduced(lu, perm, j21, fac, b, m)
+fn solve_reduced_dyn(lu: &Lu<'_>, blocks: &[f64], fac: f64, b: &mut [f64], m: usize) {
+    solve_reduced(lu, blocks, fac, b, m)
 }
 
-/// The second-order path of `DECOMR` (`IJOB = 5`, `M1 = M2 = m`): keeps `J21` and factors
-/// `E = fac I - J22 - J21 / fac` (`m x m`) in place. `jac` is the row-major `2m x 2m` Jacobian.
+/// The second-order path of `DECOMR` (`IJOB = 5`, `M1 = M2 = m`): factors
+/// `E = fac I - J22 - J21 / fac` (`m x m`) in place, from the column-major blocks `J21`, `J22`.
 #[inline(always)]
-fn factor_reduced(
-    lu: &mut [f64],
-    perm: &mut [usize],
-    j21: &mut [f64],
-    jac: &[f64],
-    fac: f64,
-    m: usize,
-) -> bool {
-    let n = 2 * m;
-    let jac = &jac[..n * n];
+fn factor_reduced(lu: &mut [f64], perm: &mut [usize], blocks: &[f64], fac: f64, m: usize) -> bool {
     let e = &mut lu[..m * m];
-    let j21 = &mut j21[..m * m];
-    for r in 0..m {
-        let row = &jac[(m + r) * n..(m + r + 1) * n];
-        j21[r * m..(r + 1) * m].copy_from_slice(&row[..m]);
-        for c in 0..m {
-            let diag = if r == c { fac } else { 0.0 };
-            e[c * m + r] = (diag - row[m + c]) - row[c] / fac;
-        }
+    let (j21, j22) = blocks[..2 * m * m].split_at(m * m);
+    // Entry by entry `(diag - J22) - J21 / fac`, as `DECOMR` forms it; the off-diagonal
+    // entries first (all of them, vectorised), then the diagonal ones.
+    for ((v, a), b) in e.iter_mut().zip(j21).zip(j22) {
+        *v = (0.0 - b) - a / fac;
+    }
+    for c in 0..m {
+        let k = c * m + c;
+        e[k] = (fac - j22[k]) - j21[k] / fac;
     }
     // Any non-finite entry of `J21` or `J22` makes its entry of `E` non-finite.
-    if e.iter().any(|v| !v.is_finite()) {
+    if !all_finite(e) {
         return false;
     }
     eliminate(e, &mut perm[..m], m)
@@ -195,32 +284,18 @@ fn factor_reduced(
 
 /// The second-order path of `SLVROD`: `x2 = E^-1 (b2 + J21 b1 / fac)`, `x1 = (b1 + x2) / fac`.
 #[inline(always)]
-fn solve_reduced(lu: &[f64], perm: &[usize], j21: &[f64], fac: f64, b: &mut [f64], m: usize) {
+fn solve_reduced(lu: &Lu<'_>, blocks: &[f64], fac: f64, b: &mut [f64], m: usize) {
     let (b1, b2) = b[..2 * m].split_at_mut(m);
-    let j21 = &j21[..m * m];
-    let mut s = [0.0; FIXED / 2];
-    if m <= FIXED / 2 {
-        for (sj, bj) in s.iter_mut().zip(b1.iter()) {
-            *sj = bj / fac;
-        }
-        for (bi, row) in b2.iter_mut().zip(j21.chunks_exact(m)) {
-            let mut acc = *bi;
-            for (a, sj) in row.iter().zip(&s[..m]) {
-                acc += a * sj;
-            }
-            *bi = acc;
-        }
-    } else {
-        // A large system: the quotients are formed on the fly (no scratch buffer to allocate).
-        for (bi, row) in b2.iter_mut().zip(j21.chunks_exact(m)) {
-            let mut acc = *bi;
-            for (a, bj) in row.iter().zip(b1.iter()) {
-                acc += a * (bj / fac);
-            }
-            *bi = acc;
+    let j21 = &blocks[..m * m];
+    // `b2_i + sum_j J21_ij (b1_j / fac)`, summed over `j` in order for each `i`, a column of
+    // `J21` at a time.
+    for (col, bj) in j21.chunks_exact(m).zip(b1.iter()) {
+        let s = bj / fac;
+        for (bi, a) in b2.iter_mut().zip(col) {
+            *bi += a * s;
         }
     }
-    substitute(lu, perm, b2, m);
+    substitute(lu, b2, m);
     for (x1, x2) in b1.iter_mut().zip(b2.iter()) {
         *x1 = (*x1 + x2) / fac;
     }
@@ -229,93 +304,112 @@ fn solve_reduced(lu: &[f64], perm: &[usize], j21: &[f64], fac: f64, b: &mut [f64
 /// [`factor_in_place`] for a dimension known only at run time (kept out of line, so that the
 /// inlined constant-size copy stays the only one in the hot path).
 #[inline(never)]
-fn factor_dyn(lu: &mut [f64], perm: &mut [usize], jac: &[f64], fac: f64, n: usize) -> bool {
-    factor_in_place(lu, perm, jac, fac, n)
+fn factor_dyn(lu: &mut [f64], perm: &mut [usize], jt: &[f64], fac: f64, n: usize) -> bool {
+    factor_in_place(lu, perm, jt, fac, n)
 }
 
-/// [`solve_in_place`] for a dimension known only at run time.
+/// [`substitute`] for a dimension known only at run time.
 #[inline(never)]
-fn solve_dyn(lu: &[f64], perm: &[usize], b: &mut [f64], n: usize) {
-    solve_in_place(lu, perm, b, n)
+fn solve_dyn(lu: &Lu<'_>, b: &mut [f64], n: usize) {
+    substitute(lu, b, n)
 }
 
-/// Writes `fac I - J` (from the row-major `jac`) into `lu` column-major and factors it in place
-/// with partial pivoting; returns `false` at a zero pivot (a singular matrix).
+/// Writes `fac I - J` (from the column-major `jt`) into `lu` and factors it in place with
+/// partial pivoting; returns `false` at a zero pivot (a singular matrix).
 #[inline(always)]
-fn factor_in_place(lu: &mut [f64], perm: &mut [usize], jac: &[f64], fac: f64, n: usize) -> bool {
+fn factor_in_place(lu: &mut [f64], perm: &mut [usize], jt: &[f64], fac: f64, n: usize) -> bool {
     let lu = &mut lu[..n * n];
     let perm = &mut perm[..n];
-    let jac = &jac[..n * n];
+    // `0 - J` rather than `-J`, as nalgebra built it: the same signed zeros.
+    for (v, j) in lu.iter_mut().zip(&jt[..n * n]) {
+        *v = 0.0 - j;
+    }
     for c in 0..n {
-        let col = &mut lu[c * n..(c + 1) * n];
-        // `0 - J` rather than `-J`, as nalgebra built it: the same signed zeros.
-        for (r, v) in col.iter_mut().enumerate() {
-            let diag = if r == c { fac } else { 0.0 };
-            *v = diag - jac[r * n + c];
-        }
+        lu[c * n + c] = fac - jt[c * n + c];
     }
     eliminate(lu, perm, n)
 }
 
 /// Gaussian elimination with partial pivoting of the column-major `n x n` matrix `lu`, in place;
 /// returns `false` at a zero pivot (a singular matrix).
+///
+/// For the model's reduced dimension the elimination steps are written out one by one, so that
+/// each step's loops have constant bounds and compile to straight-line code; the operations
+/// are the same in either case.
 #[inline(always)]
 fn eliminate(lu: &mut [f64], perm: &mut [usize], n: usize) -> bool {
+    const M: usize = FIXED / 2;
+    if n == M {
+        let (lu, perm) = (&mut lu[..M * M], &mut perm[..M]);
+        elimination_step(lu, perm, M, 0)
+            && elimination_step(lu, perm, M, 1)
+            && elimination_step(lu, perm, M, 2)
+            && elimination_step(lu, perm, M, 3)
+            && elimination_step(lu, perm, M, 4)
+            && elimination_step(lu, perm, M, 5)
+            && elimination_step(lu, perm, M, 6)
+            && elimination_step(lu, perm, M, 7)
+    } else {
+        (0..n).all(|i| elimination_step(lu, perm, n, i))
+    }
+}
+
+/// Step `i` of [`eliminate`]: the pivot of column `i`, the row interchange, the multipliers and
+/// the update of the trailing columns; `false` at a zero pivot.
+#[inline(always)]
+fn elimination_step(lu: &mut [f64], perm: &mut [usize], n: usize, i: usize) -> bool {
     let lu = &mut lu[..n * n];
-    let perm = &mut perm[..n];
-    for i in 0..n {
-        // The first entry of largest magnitude on or below the diagonal.
-        let mut piv = i;
-        let mut best = lu[i * n + i].abs();
-        for r in i + 1..n {
-            let a = lu[i * n + r].abs();
-            if a > best {
-                best = a;
-                piv = r;
-            }
+    // The first entry of largest magnitude on or below the diagonal.
+    let mut piv = i;
+    let mut best = lu[i * n + i].abs();
+    for r in i + 1..n {
+        let a = lu[i * n + r].abs();
+        if a > best {
+            best = a;
+            piv = r;
         }
-        perm[i] = piv;
-        let diag = lu[i * n + piv];
-        if diag == 0.0 {
-            // LINPACK's DEC reports the column (IER = k); RODAS only needs to know.
-            return false;
-        }
-        if piv != i {
-            for c in 0..n {
-                lu.swap(c * n + i, c * n + piv);
-            }
-        }
-        let (left, right) = lu.split_at_mut((i + 1) * n);
-        let l = &mut left[i * n..];
-        let inv = 1.0 / diag;
-        for v in &mut l[i + 1..] {
-            *v *= inv;
-        }
-        for col in right.chunks_exact_mut(n) {
-            let u = col[i];
-            for (a, lr) in col[i + 1..].iter_mut().zip(&l[i + 1..]) {
-                *a -= u * lr;
-            }
+    }
+    perm[i] = piv;
+    let diag = lu[i * n + piv];
+    if diag == 0.0 {
+        // LINPACK's DEC reports the column (IER = k); RODAS only needs to know.
+        return false;
+    }
+    // Unconditionally: a swap of a row with itself changes nothing, and costs less than the
+    // branch around it.
+    for c in 0..n {
+        lu.swap(c * n + i, c * n + piv);
+    }
+    let (left, right) = lu.split_at_mut((i + 1) * n);
+    let l = &mut left[i * n..];
+    let inv = 1.0 / diag;
+    for v in &mut l[i + 1..] {
+        *v *= inv;
+    }
+    for col in right.chunks_exact_mut(n) {
+        let u = col[i];
+        for (a, lr) in col[i + 1..].iter_mut().zip(&l[i + 1..]) {
+            *a -= u * lr;
         }
     }
     true
 }
 
-/// Solves `L U x = P b` in place with the factors of [`factor_in_place`].
-#[inline(always)]
-fn solve_in_place(lu: &[f64], perm: &[usize], b: &mut [f64], n: usize) {
-    substitute(lu, perm, b, n)
-}
-
 /// Forward and back substitution with the factors of [`eliminate`], in place.
 #[inline(always)]
-fn substitute(lu: &[f64], perm: &[usize], b: &mut [f64], n: usize) {
-    let lu = &lu[..n * n];
+fn substitute(f: &Lu<'_>, b: &mut [f64], n: usize) {
+    let lu = &f.lu[..n * n];
     let b = &mut b[..n];
-    for (i, &p) in perm[..n].iter().enumerate() {
+    for (i, &p) in f.perm[..n].iter().enumerate() {
         b.swap(i, p);
     }
-    // Forward substitution with the unit lower factor, a column at a time.
+    triangular(lu, b, n);
+}
+
+/// Forward substitution with the unit lower factor, then back substitution with the upper one,
+/// each a column at a time (the order of the operations of LINPACK's `SOL`), in place.
+#[inline(always)]
+fn triangular(lu: &[f64], b: &mut [f64], n: usize) {
     for i in 0..n {
         let (head, tail) = b.split_at_mut(i + 1);
         let c = head[i];
@@ -323,7 +417,6 @@ fn substitute(lu: &[f64], perm: &[usize], b: &mut [f64], n: usize) {
             *x -= c * l;
         }
     }
-    // Back substitution with the upper factor, a column at a time from the last.
     for i in (0..n).rev() {
         let (head, tail) = b.split_at_mut(i);
         let c = tail[0] / lu[i * n + i];

@@ -47,6 +47,9 @@ pub(crate) struct Rodas {
     f0_valid: bool,
     /// Whether `work.jac` and `work.fx` belong to the current point.
     jac_valid: bool,
+    /// Whether `seg` is the interpolant of the last attempt: the driver asks for it twice per
+    /// step (for the landing test, then for the step's end), and it is built once.
+    seg_valid: bool,
 }
 
 impl Stepper for Rodas {
@@ -66,6 +69,7 @@ impl Stepper for Rodas {
             seg: RodasSegment::new(n),
             f0_valid: false,
             jac_valid: false,
+            seg_valid: false,
         }
     }
 
@@ -104,8 +108,11 @@ impl Stepper for Rodas {
             let jw = &mut self.jac_work;
             jacobian::evaluate(sys, t, y, &w.f0, &mut w.jac, &mut w.fx, jw, stats);
             w.autonomous = w.fx.iter().all(|&v| v == 0.0);
+            // Structure test and block copy once per Jacobian, not once per attempt.
+            w.w.load(&w.jac);
             self.jac_valid = true;
         }
+        self.seg_valid = false;
         stats.n_lu += 1;
         let (err, n_rhs) = rodas_step(sys, &RODAS, t, y, h, w, tol);
         stats.n_rhs += n_rhs;
@@ -131,8 +138,14 @@ impl Stepper for Rodas {
     }
 
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, _accepted: bool) {
+        // The segment depends on the attempt only (`y` is the attempt's start): a second request
+        // for the same attempt finds it built.
+        if self.seg_valid && self.seg.t0 == t && self.seg.h == h {
+            return;
+        }
         let w = &self.work;
         self.seg.build(&RODAS, t, h, y, &w.y_new, &w.u);
+        self.seg_valid = true;
     }
 
     #[inline]
@@ -145,10 +158,12 @@ impl Stepper for Rodas {
         // No FSAL stage: the next step evaluates f and J at its start.
         self.f0_valid = false;
         self.jac_valid = false;
+        self.seg_valid = false;
     }
 
     #[inline]
     fn restart(&mut self) {
         self.jac_valid = false;
+        self.seg_valid = false;
     }
 }
