@@ -42,12 +42,12 @@ impl StiffnessDetector {
         }
     }
 
-    /// Whether the test should run after the `n_accepted`-th accepted step.
     /// The stability limit `|h lambda|` beyond which a step counts as stiff.
     pub fn limit(&self) -> f64 {
         self.limit
     }
 
+    /// Whether the test should run after the `n_accepted`-th accepted step.
     pub fn due(&self, n_accepted: u64) -> bool {
         self.interval > 0 && (n_accepted % self.interval == 0 || self.positive > 0)
     }
