@@ -9,35 +9,8 @@
 
 mod common;
 
-use common::run_steps;
-use stickslip::ode::{FailureKind, Method, Options, Status, System};
-
-struct ProtheroRobinson {
-    lambda: f64,
-}
-
-impl ProtheroRobinson {
-    fn exact(&self, y0: f64, t: f64) -> f64 {
-        t.cos() + (y0 - 1.0) * (-self.lambda * t).exp()
-    }
-}
-
-impl System for ProtheroRobinson {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        dydt[0] = -self.lambda * (y[0] - t.cos()) - t.sin();
-    }
-    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
-        jac[0] = -self.lambda;
-        true
-    }
-    fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
-        dfdt[0] = -self.lambda * t.sin() - t.cos();
-        true
-    }
-}
+use common::{run_steps, ProtheroRobinson};
+use stickslip::ode::{FailureKind, Method, Options, Status};
 
 const RTOL: f64 = 1e-10;
 const ATOL: f64 = 1e-13;

@@ -7,8 +7,8 @@ mod common;
 mod orders;
 
 use common::{
-    log_log_slope, max_abs_diff, run_steps, sci, tol_options, ExpSin, Oscillator, StiffLinear,
-    VanDerPol,
+    log_log_slope, max_abs_diff, run_steps, sci, tol_options, ExpSin, Oscillator, ProtheroRobinson,
+    StiffLinear, VanDerPol,
 };
 use orders::{halvings, local_dense_errors, node_and_interior_errors, slopes};
 use stickslip::ode::{Method, Options, Status, System};
@@ -21,29 +21,6 @@ fn opts(tol: f64) -> Options {
         atol: vec![tol],
         max_steps: 10_000_000,
         ..Options::for_method(M)
-    }
-}
-
-/// Prothero-Robinson `y' = -lambda (y - cos t) - sin t` (solution `cos t`) with its exact
-/// Jacobian and time derivative.
-struct Prothero {
-    lambda: f64,
-}
-
-impl System for Prothero {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        dydt[0] = -self.lambda * (y[0] - t.cos()) - t.sin();
-    }
-    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
-        jac[0] = -self.lambda;
-        true
-    }
-    fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
-        dfdt[0] = -self.lambda * t.sin() - t.cos();
-        true
     }
 }
 
@@ -115,7 +92,12 @@ fn a_very_stiff_relaxation_takes_few_steps() {
     // y' = -1e6 (y - cos t) - sin t: an explicit method needs |h| < 3.3e-6, 3 million steps for
     // these 10 s (see tests/ode_stiffness.rs for DOPRI5 at lambda = 1e4).
     for tol in [1e-4, 1e-6, 1e-8] {
-        let sol = run_steps(&Prothero { lambda: 1e6 }, (0.0, 10.0), &[1.0], &opts(tol));
+        let sol = run_steps(
+            &ProtheroRobinson { lambda: 1e6 },
+            (0.0, 10.0),
+            &[1.0],
+            &opts(tol),
+        );
         assert_eq!(sol.outcome, Ok(Status::Finished));
         let err = (0..sol.t.len())
             .map(|i| (sol.y_at(i)[0] - sol.t[i].cos()).abs())
@@ -189,7 +171,12 @@ fn van_der_pol_with_mu_1000_is_cheap_for_rodas_and_dear_for_dopri5() {
 #[test]
 fn the_exact_jacobian_and_finite_differences_agree() {
     let tol = 1e-8;
-    let exact = run_steps(&Prothero { lambda: 1e3 }, (0.0, 5.0), &[1.0], &opts(tol));
+    let exact = run_steps(
+        &ProtheroRobinson { lambda: 1e3 },
+        (0.0, 5.0),
+        &[1.0],
+        &opts(tol),
+    );
     let fd = run_steps(&StiffLinear { lambda: 1e3 }, (0.0, 5.0), &[1.0], &opts(tol));
     for sol in [&exact, &fd] {
         assert_eq!(sol.outcome, Ok(Status::Finished));

@@ -11,8 +11,11 @@
 // The reference is written with indices, as the Fortran it stands for.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
+use common::fig11_params;
 use nalgebra::{DMatrix, DVector, LU};
-use stickslip::model::{Params, StickSlip, N_STATES};
+use stickslip::model::{StickSlip, N_STATES};
 use stickslip::ode::rodas::step::{rodas_step, RodasWork};
 use stickslip::ode::rodas::tableau::{N_STAGES, RODAS};
 use stickslip::ode::step::Tolerances;
@@ -20,15 +23,7 @@ use stickslip::ode::{solve, Method, Options, Output, System};
 
 /// The Fig. 11 case.
 fn fig11() -> StickSlip {
-    StickSlip::new(Params {
-        m1: 0.1,
-        m2: 0.1,
-        kappa1: 0.35,
-        kappa2: 0.35,
-        v_dr: 0.01,
-        ..Params::default()
-    })
-    .unwrap()
+    StickSlip::new(fig11_params()).unwrap()
 }
 
 /// One RODAS step the plain way; returns `(err, y_new, u)`.

@@ -3,6 +3,9 @@
 //! that sample every step (`Options::switch_screen = false`), which must be the same run bit for
 //! bit, on cases without contact changes and on cases with hundreds of them.
 
+mod common;
+
+use common::fig11_params;
 use std::cell::Cell;
 
 use stickslip::model::state::{DX1, DX1_DOT, PHI1, PHI1_DOT, PHI2_DOT};
@@ -152,20 +155,7 @@ fn cases() -> Vec<(&'static str, Params, [f64; N_STATES], f64, u64)> {
     chatter[DX1_DOT] = 1e-3;
     vec![
         ("fig5", Params::default(), zero, 20.0, 0),
-        (
-            "fig11",
-            Params {
-                m1: 0.1,
-                m2: 0.1,
-                kappa1: 0.35,
-                kappa2: 0.35,
-                v_dr: 0.01,
-                ..Params::default()
-            },
-            zero,
-            20.0,
-            0,
-        ),
+        ("fig11", fig11_params(), zero, 20.0, 0),
         (
             "whirl",
             Params {

@@ -10,6 +10,9 @@
 //! * the analytic stick-slip cycle of the 1-DOF block on the belt with a constant friction
 //!   coefficient (`delta = 0`) and the exact (switch) friction law.
 
+mod common;
+
+use common::fig11_params;
 use stickslip::model::mode::transitions;
 use stickslip::model::reduced_run::simulate_reduced;
 use stickslip::model::ReducedRunError;
@@ -288,14 +291,7 @@ fn options(method: Method, rtol: f64, atol: f64) -> Options {
 
 #[test]
 fn reduced_trajectories_equal_the_full_model_with_absent_parts_held_fixed() {
-    let fig11 = Params {
-        m1: 0.1,
-        m2: 0.1,
-        kappa1: 0.35,
-        kappa2: 0.35,
-        v_dr: 0.01,
-        ..Params::default()
-    };
+    let fig11 = fig11_params();
     let one_oscillator = Parts::from_present(&["body1", "pendulum1", "repulsion1", "friction"]);
     let blocks_and_pendulums = Parts::from_present(&[
         "oscillator2",

@@ -7,7 +7,21 @@
 // Each test binary uses a different subset of these helpers.
 #![allow(dead_code)]
 
+use stickslip::model::Params;
 use stickslip::ode::{self, Event, InputError, Options, Output, Solution, System};
+
+/// The paper's Fig. 11 case: `m = 0.1`, `kappa = 0.35` (both oscillators), `v_dr = 0.01`; long
+/// stick phases, stiff for an explicit method with the `tanh` friction.
+pub fn fig11_params() -> Params {
+    Params {
+        m1: 0.1,
+        m2: 0.1,
+        kappa1: 0.35,
+        kappa2: 0.35,
+        v_dr: 0.01,
+        ..Params::default()
+    }
+}
 
 /// Exponential decay `y' = -lambda y`; `y(t) = y0 exp(-lambda (t - t0))`.
 pub struct Decay {
@@ -26,6 +40,36 @@ impl System for Decay {
     }
     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
         dydt[0] = -self.lambda * y[0];
+    }
+}
+
+/// Prothero-Robinson `y' = -lambda (y - cos t) - sin t` with its exact Jacobian and time
+/// derivative: stiff with `lambda`, the solution from `y(0) = y0` is
+/// `cos t + (y0 - 1) exp(-lambda t)`.
+pub struct ProtheroRobinson {
+    pub lambda: f64,
+}
+
+impl ProtheroRobinson {
+    pub fn exact(&self, y0: f64, t: f64) -> f64 {
+        t.cos() + (y0 - 1.0) * (-self.lambda * t).exp()
+    }
+}
+
+impl System for ProtheroRobinson {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        dydt[0] = -self.lambda * (y[0] - t.cos()) - t.sin();
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
+        jac[0] = -self.lambda;
+        true
+    }
+    fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt[0] = -self.lambda * t.sin() - t.cos();
+        true
     }
 }
 
