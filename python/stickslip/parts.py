@@ -59,8 +59,11 @@ class Parts:
                 raise OptionError(
                     f"parts: '{f.name}' must be True or False, got {value!r}", "parts"
                 )
-        # The core checks consistency (one rule set) and gives the layout.
-        object.__setattr__(self, "_names", tuple(_core.reduced_state_names(list(self.present))))
+        # The core checks consistency (one rule set) and gives the layout. The derived
+        # properties are computed once: every `simulate` call consults them.
+        present = tuple(n for n in PART_NAMES if getattr(self, n))
+        object.__setattr__(self, "_present", present)
+        object.__setattr__(self, "_names", tuple(_core.reduced_state_names(list(present))))
 
     @classmethod
     def only(cls, *names: str) -> Parts:
@@ -73,12 +76,13 @@ class Parts:
     @property
     def present(self) -> tuple[str, ...]:
         """Names of the present parts, in :data:`PART_NAMES` order."""
-        return tuple(n for n in PART_NAMES if getattr(self, n))
+        present: tuple[str, ...] = object.__getattribute__(self, "_present")
+        return present
 
     @property
     def is_full(self) -> bool:
         """Whether every part is present (the paper's 16-state model)."""
-        return all(getattr(self, n) for n in PART_NAMES)
+        return len(self.present) == len(PART_NAMES)
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -91,6 +95,10 @@ class Parts:
         if self.is_full:
             return "Parts()"
         return f"Parts.only({', '.join(map(repr, self.present))})"
+
+
+#: The paper's full system; shared, since a frozen Parts is immutable.
+_FULL = Parts()
 
 
 def _unknown(name: object) -> str:
@@ -108,7 +116,7 @@ def as_parts(value: Parts | Iterable[str] | Mapping[str, bool] | None) -> Parts:
     """``value`` as :class:`Parts`: None is every part, an iterable of names the parts present
     (with block 1), a mapping of names to flags overrides the full set."""
     if value is None:
-        return Parts()
+        return _FULL
     if isinstance(value, Parts):
         return value
     if isinstance(value, Mapping):

@@ -129,6 +129,9 @@ def _positive(
 
 
 def _tolerance(name: str, value: float | npt.ArrayLike, n: int = len(STATE_NAMES)) -> list[float]:
+    if type(value) is float and 0.0 < value < math.inf and (name != "rtol" or value >= _RTOL_FLOOR):
+        # The common call, a plain positive float: the checks below would all pass.
+        return [value]
     arr = np.atleast_1d(_real_array(value, name, OptionError, f"a number or {n} numbers"))
     if arr.ndim != 1 or arr.size not in (1, n):
         raise OptionError(
@@ -151,13 +154,15 @@ def _times(t_eval: npt.ArrayLike, t0: float, t1: float) -> npt.NDArray[np.float6
     if te.ndim != 1:
         raise TimeSpanError(f"t_eval must be 1-dimensional, got shape {te.shape}", "t_eval")
     lo, hi = min(t0, t1), max(t0, t1)
-    outside = np.flatnonzero(~((te >= lo) & (te <= hi)))  # NaN is outside too
-    if outside.size:
-        i = int(outside[0])
+    if te.size == 0:
+        return te
+    inside = (te >= lo) & (te <= hi)  # NaN is outside too
+    if not inside.all():
+        i = int(np.flatnonzero(~inside)[0])
         raise TimeSpanError(f"t_eval[{i}] = {te[i]} lies outside t_span [{t0}, {t1}]", "t_eval")
-    steps = np.diff(te) * math.copysign(1.0, t1 - t0)
-    back = np.flatnonzero(steps <= 0)
-    if back.size:
+    later = te[1:] > te[:-1] if t1 > t0 else te[1:] < te[:-1]
+    if not later.all():
+        back = np.flatnonzero(~later)
         raise TimeSpanError(
             "t_eval must be strictly monotone in the direction of integration "
             f"(t_eval[{int(back[0]) + 1}] = {te[int(back[0]) + 1]} follows "

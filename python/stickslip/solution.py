@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -11,7 +12,7 @@ import numpy.typing as npt
 from . import _core
 from .events import QUANTITY_NAMES, Event
 from .params import Params
-from .parts import Parts
+from .parts import Parts, as_parts
 
 __all__ = ["STATE_NAMES", "Solution", "Stats"]
 
@@ -22,6 +23,12 @@ _STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
 _MODE_QUANTITIES: tuple[str, ...] = tuple(_core.MODE_QUANTITY_NAMES)
 
 Array = npt.NDArray[np.float64]
+
+
+@functools.lru_cache(maxsize=64)
+def _index_of(names: tuple[str, ...]) -> dict[str, int]:
+    """Row of each state name; one dict per layout (read-only by convention)."""
+    return {name: i for i, name in enumerate(names)}
 
 
 @dataclass(frozen=True)
@@ -116,9 +123,9 @@ class Solution:
         friction: str = "tanh",
         parts: Parts | None = None,
     ) -> None:
-        self.parts = Parts() if parts is None else parts
+        self.parts = as_parts(parts)
         self.state_names: tuple[str, ...] = self.parts.state_names
-        self._index = {name: i for i, name in enumerate(self.state_names)}
+        self._index = _index_of(self.state_names)
         self.t: Array = raw["t"]
         # (n_points, 16) row-major from the core; the transpose is a view, not a copy.
         self.y: Array = raw["y"].T
