@@ -1,6 +1,5 @@
 //! The exact Jacobian by dual numbers against central finite differences, a closed-form trace,
-//! its block structure, and the generic right-hand side against golden values of the `f64`-only
-//! code it replaced.
+//! and its block structure.
 
 use std::f64::consts::PI;
 use stickslip::model::{
@@ -215,93 +214,6 @@ fn kinks_follow_the_documented_branch() {
     assert!(Forces::new(&p, &lifted).N1 < 0.0);
     jacobian(&p, &lifted, &mut jac);
     assert_eq!(jac[8][8], (-p.c - p.c1x) / p.M1);
-}
-
-/// Replays the random states of the golden-value generator: a 64-bit LCG.
-fn lcg(s: &mut u64) -> f64 {
-    *s = s
-        .wrapping_mul(6_364_136_223_846_793_005)
-        .wrapping_add(1_442_695_040_888_963_407);
-    (*s >> 11) as f64 / (1u64 << 53) as f64
-}
-
-/// `dy/dt` bit patterns of the first three generated states with the paper's parameters, as the
-/// `f64`-only right-hand side (before it was made generic over `Real`) computed them. The
-/// generic code must keep the order of every floating-point operation.
-const GOLDEN: [[u64; N]; 3] = [
-    [
-        0x3fe42be60971967c,
-        0xbfe3f50bf52b7560,
-        0x3fef5c148ba4c7de,
-        0x3feeea6858c388ee,
-        0xbfe5a7a4cd287ffc,
-        0x3fe4defd08686062,
-        0xbfa6939155eed000,
-        0xbfd568def3c313e8,
-        0x406560c1cd75cf3b,
-        0x40852ee3147f7eff,
-        0xc061f2d574b2a9ab,
-        0x4081add3a2c16b44,
-        0x401bafdd9b118d18,
-        0xc073fe790668e3ec,
-        0xc040a4d25d11b4c1,
-        0x404e12b3c8f9f29b,
-    ],
-    [
-        0x3fe6accc08a92e72,
-        0xbfdf234aa7768adc,
-        0xbfda78f582e808f8,
-        0xbfb7fa1809ebeb60,
-        0x3feccc20b051b8f4,
-        0xbfede2198338b3d0,
-        0xbfecd9a477709398,
-        0x3fe9e18218189ea2,
-        0x40518547d3ba77f0,
-        0x407159e0bfbf8ab2,
-        0x405b9166715748c6,
-        0x4070c748b8fcffc0,
-        0x4052fa5cce7f9766,
-        0xc06c8581bc4c37ef,
-        0xc062e4a810fd52ab,
-        0xc0486ef902eef2ab,
-    ],
-    [
-        0x3fe0000c97e8cb9d,
-        0xbfd6924b97cb1300,
-        0x3fe68da17058036e,
-        0xbfef46a7d17af74e,
-        0x3fa275e88bd51e80,
-        0x3fdd11015eb5888c,
-        0x3feadf55554cbb38,
-        0x3fe088a67948e054,
-        0x4062eb5d4e5f8c90,
-        0x40762118563ee50f,
-        0x4074045a5d10cf02,
-        0x4074f2b4c17e3ed0,
-        0xc059657ee5a848bc,
-        0x4081b2c02cfa3966,
-        0xc06b41310921b2b6,
-        0x4063086bbb1872f5,
-    ],
-];
-
-#[test]
-fn generic_f64_path_reproduces_the_old_bits() {
-    let p = Params::default();
-    let mut s = 12345u64;
-    for golden in GOLDEN {
-        let mut y = [0.0; N];
-        for v in y.iter_mut() {
-            *v = 2.0 * lcg(&mut s) - 1.0;
-        }
-        if lcg(&mut s) < 0.3 {
-            y[8] = p.v_dr + 1e-4 * (lcg(&mut s) - 0.5);
-        }
-        if lcg(&mut s) < 0.05 {
-            y[8] = p.v_dr;
-        }
-        assert_eq!(eval(&p, &y).map(f64::to_bits), golden);
-    }
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -191,13 +191,15 @@ pub fn kinetic_coefficient<T: Real>(speed: T, mu_st: f64, delta: f64) -> T {
 /// Magnitude of the kinetic friction force, `N mu_k(speed) = N mu_st / (1 + delta speed)`, with
 /// `speed` as in [`kinetic_coefficient`].
 ///
-/// Evaluated as `(N mu_st) / (1 + delta speed)`: the regularised law passes
-/// `N tanh(v_rel / eps)` as `N`, which keeps the rounding of Eq. (3) as first written (the
-/// regression tests pin the bits), and the event-driven law in slip gives the same bits
-/// wherever `tanh` has saturated to 1.
+/// Evaluated as `(N mu_st) (1 / (1 + delta speed))`: the regularised law passes
+/// `N tanh(v_rel / eps)` as `N`, so the event-driven law in slip gives the same bits wherever
+/// `tanh` has saturated to 1. The reciprocal, like the ones of the masses and of `eps` in
+/// [`crate::model::rhs`], depends on the state's speed only and is computed while the normal
+/// force is still being formed: it keeps a division off the end of the dependency chain (the
+/// integrators' steps are bound by the latency of the right-hand side).
 #[inline]
 pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) -> T {
-    normal * mu_st / (speed * delta + 1.0)
+    normal * mu_st * (T::constant(1.0) / (speed * delta + 1.0))
 }
 
 /// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`.
@@ -208,7 +210,7 @@ pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) ->
 #[inline]
 fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, eps: f64) -> T {
     if n.value() > 0.0 {
-        kinetic_friction(n * (v_rel / eps).tanh(), v_rel.abs(), mu_st, delta)
+        kinetic_friction(n * (v_rel * (1.0 / eps)).tanh(), v_rel.abs(), mu_st, delta)
     } else {
         T::constant(0.0)
     }

@@ -340,7 +340,7 @@ impl ReducedModel {
                 - y[s.theta] * s.k_torsion
                 - f.pix * s.ly
                 - f.piy * s.lx)
-                / s.inertia;
+                * (1.0 / s.inertia);
         }
         if s.pendulum {
             dydt[s.phi] = y[s.phi_dot];
@@ -369,10 +369,12 @@ impl ReducedModel {
             radial = radial + fx * sin - fy * cos;
             tangential = tangential + fx * cos + fy * sin;
         }
-        let (radial, tangential) = (radial / s.bob, tangential / s.bob);
+        let inv_m = 1.0 / s.bob;
+        let (radial, tangential) = (radial * inv_m, tangential * inv_m);
         let (rho_dot, phi_dot) = (y[s.dx_dot], y[s.phi_dot]);
         let dx_dd = f.rho * phi_dot * phi_dot - x_dd * sin + radial;
-        let phi_dd = (rho_dot * -2.0 * phi_dot - x_dd * cos + tangential) / f.rho;
+        let phi_dd =
+            (rho_dot * -2.0 * phi_dot - x_dd * cos + tangential) * (T::constant(1.0) / f.rho);
         (dx_dd, phi_dd)
     }
 
@@ -384,14 +386,14 @@ impl ReducedModel {
             let s = &self.sides[i];
             if s.friction && f.normal.value() > 0.0 {
                 let ffr = kinetic_friction(
-                    f.normal * (f.v_rel / self.eps).tanh(),
+                    f.normal * (f.v_rel * (1.0 / self.eps)).tanh(),
                     f.v_rel.abs(),
                     s.mu_st,
                     s.delta,
                 );
-                (f.horizontal + ffr) / s.mass
+                (f.horizontal + ffr) * (1.0 / s.mass)
             } else {
-                f.horizontal / s.mass
+                f.horizontal * (1.0 / s.mass)
             }
         });
     }

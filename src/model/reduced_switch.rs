@@ -92,8 +92,8 @@ impl ReducedSwitch {
         model.rhs_with(y, dydt, |i, f| match mode.0[i] {
             // A sticking block moves with the belt: x_i'' = 0 exactly.
             BlockMode::Stick => T::constant(0.0),
-            BlockMode::Free => f.horizontal / model.sides[i].mass,
-            m => (f.horizontal + block_friction(model, i, m, f)) / model.sides[i].mass,
+            BlockMode::Free => f.horizontal * (1.0 / model.sides[i].mass),
+            m => (f.horizontal + block_friction(model, i, m, f)) * (1.0 / model.sides[i].mass),
         });
     }
 }

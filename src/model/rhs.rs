@@ -57,7 +57,7 @@ pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
     let f = Forces::new(p, y);
     // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
     let [h1, h2] = f.block_forces();
-    let x_dd = [(h1 + f.Ffr1) / p.M1, (h2 + f.Ffr2) / p.M2];
+    let x_dd = [(h1 + f.Ffr1) * (1.0 / p.M1), (h2 + f.Ffr2) * (1.0 / p.M2)];
     rhs_given_blocks(p, y, &f, x_dd, dydt);
 }
 
@@ -83,9 +83,9 @@ pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2
 
     // Eq. (1), pressing bodies: B_i theta_i'' + c_i theta_i' + k_i theta_i = -l_iy P_ix - l_ix P_iy.
     let theta1_dd =
-        (y[THETA1_DOT] * -p.c1 - y[THETA1] * p.k1 - f.P1x * p.l1y - f.P1y * p.l1x) / p.B1;
+        (y[THETA1_DOT] * -p.c1 - y[THETA1] * p.k1 - f.P1x * p.l1y - f.P1y * p.l1x) * (1.0 / p.B1);
     let theta2_dd =
-        (y[THETA2_DOT] * -p.c2 - y[THETA2] * p.k2 - f.P2x * p.l2y - f.P2y * p.l2x) / p.B2;
+        (y[THETA2_DOT] * -p.c2 - y[THETA2] * p.k2 - f.P2x * p.l2y - f.P2y * p.l2x) * (1.0 / p.B2);
 
     // Eq. (1), bobs, projected on e_r and e_phi (see the module docs).
     let (dx1_dd, phi1_dd) = bob(
@@ -144,9 +144,10 @@ fn bob<T: Real>(
     g: f64,
 ) -> (T, T) {
     let mg = m * g;
-    let radial = (-tension + cos * mg + fx * sin - fy * cos) / m;
-    let tangential = (sin * -mg + fx * cos + fy * sin) / m;
+    let inv_m = 1.0 / m;
+    let radial = (-tension + cos * mg + fx * sin - fy * cos) * inv_m;
+    let tangential = (sin * -mg + fx * cos + fy * sin) * inv_m;
     let dx_dd = rho * phi_dot * phi_dot - x_dd * sin + radial;
-    let phi_dd = (rho_dot * -2.0 * phi_dot - x_dd * cos + tangential) / rho;
+    let phi_dd = (rho_dot * -2.0 * phi_dot - x_dd * cos + tangential) * (T::constant(1.0) / rho);
     (dx_dd, phi_dd)
 }

@@ -141,7 +141,7 @@ pub fn rhs_in_mode<T: Real>(p: &Params, mode: Mode, y: &[T], dydt: &mut [T]) {
     let mass = [p.M1, p.M2];
     let x_dd = [0, 1].map(|b| match mode.0[b] {
         BlockMode::Stick => T::constant(0.0),
-        m => (h[b] + block_friction(p, b, m, normal[b], h[b], v_rel[b])) / mass[b],
+        m => (h[b] + block_friction(p, b, m, normal[b], h[b], v_rel[b])) * (1.0 / mass[b]),
     });
     rhs_given_blocks(p, y, &f, x_dd, dydt);
 }

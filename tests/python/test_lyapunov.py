@@ -10,6 +10,7 @@ The Lorenz spectrum (0.906, 0, -14.57) is checked through the generic integrator
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import matplotlib
 
@@ -21,6 +22,7 @@ import pytest
 from numpy.polynomial.legendre import leggauss
 
 import stickslip as ss
+from stickslip.lyapunov import LyapunovResult
 
 #: The paper's Figs. 11-13 case; v_dr = 0.01 is chaotic (see examples/chaos_vs_belt_velocity.py).
 FIG11 = ss.Params(m=0.1, kappa=0.35, v_dr=0.01)
@@ -69,17 +71,37 @@ def test_one_exponent_vanishes_on_a_periodic_orbit(cycle_point):
     assert abs(two.exponents[0]) < 5e-3 and two.exponents[1] < 0
 
 
+def _block_mean_and_error(r: LyapunovResult, blocks: int = 10) -> tuple[float, float]:
+    """Mean and standard error of the local exponents of ``blocks`` equal pieces of a run,
+    from its running estimate: pieces much longer than 1/lambda are close to independent."""
+    # The log growth is 0 at the start of the measured span, where the history has no entry.
+    t = np.concatenate(([r.t_start], r.history_t))
+    growth = np.concatenate(([0.0], (r.history_t - r.t_start) * r.history[:, 0]))
+    edges = np.linspace(0, len(t) - 1, blocks + 1).astype(int)
+    local = [(growth[b] - growth[a]) / (t[b] - t[a]) for a, b in itertools.pairwise(edges)]
+    return float(np.mean(local)), float(np.std(local, ddof=1) / np.sqrt(blocks))
+
+
 def test_switch_model_variational_and_two_trajectory_estimates_agree():
     # The switch model's tangent vectors jump by saltation matrices at every stick onset and
     # direction change (tests/analysis_switch.rs checks the flow derivative through them against
-    # finite differences); the two-trajectory estimate needs no tangent dynamics at all. Finite
-    # runs of a chaotic flow scatter: over 600 s the two agree to a few per cent.
-    span = (0.0, 650.0)
+    # finite differences); the two-trajectory estimate needs no tangent dynamics at all. The two
+    # runs follow different trajectories of a chaotic flow (their tolerances differ), so their
+    # finite-time exponents differ by sampling: over 600 s each scatters by about 15 %
+    # (measured: 0.26-0.32 between runs differing in rounding only). The comparison is
+    # therefore at three standard errors of the difference, estimated from ten 120-s blocks of
+    # each run.
+    span = (0.0, 1250.0)
     kw = {"n": 1, "transient": 50.0, "friction": "switch"}
     v = ss.lyapunov(FIG11, span, **kw)
     d = ss.lyapunov(FIG11, span, method="divergence", rtol=1e-10, atol=1e-12, **kw)
     assert v.largest > 0.1, "v_dr = 0.01 is chaotic"
-    assert d.largest == pytest.approx(v.largest, rel=0.1)
+    mean_v, se_v = _block_mean_and_error(v)
+    mean_d, se_d = _block_mean_and_error(d)
+    # The blocks tile the measured span.
+    assert mean_v == pytest.approx(v.largest, rel=1e-6)
+    assert mean_d == pytest.approx(d.largest, rel=1e-6)
+    assert abs(v.largest - d.largest) <= 3.0 * np.hypot(se_v, se_d), (v.largest, d.largest)
     assert v.history.shape == (400, 1) and v.history_t[-1] == pytest.approx(span[1])
 
 
