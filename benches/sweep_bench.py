@@ -22,10 +22,13 @@ import sys
 import time
 
 import numpy as np
+from peers import ensemble as peer_ensemble
 
 from stickslip import Params, sweep
 
 FIG5 = Params()
+# The 64 members of the issue's ensemble.
+KAPPAS = np.linspace(0.3, 1.0, 64)
 FIG11 = Params(m=0.1, kappa=0.35)
 
 
@@ -73,14 +76,30 @@ def timed(fn, repeat: int = 3, key: str | None = None) -> float:
 
 
 def ensemble(t_end: float) -> dict[str, float]:
-    grid = {"kappa": np.linspace(0.3, 1.0, 64)}
-    run = lambda: sweep(FIG5, grid, (0.0, t_end), rtol=1e-6, progress=False, chunk_size=64)  # noqa: E731
-    seconds = timed(run, key="ensemble")
-    return {
-        "t_end": t_end,
-        "ms_per_trajectory": 1e3 * seconds / 64,
-        "cpu_ms_per_trajectory": 1e3 * CPU["ensemble"] / 64,
-    }
+    """The 64-member ``kappa`` ensemble of issue 5 with each of our explicit methods, and the
+    issue's reference (numbalsoda's dop853 in a numba ``prange`` loop) when it is installed."""
+    grid = {"kappa": KAPPAS}
+    row: dict[str, float] = {"t_end": t_end}
+    finals = {}
+    for method in ("dopri5", "dop853"):
+        key = f"ensemble_{method}"
+
+        def run(method: str = method) -> None:
+            finals[method] = sweep(
+                FIG5, grid, (0.0, t_end), rtol=1e-6, method=method, progress=False, chunk_size=64
+            ).final_state.values
+
+        seconds = timed(run, key=key)
+        suffix = "" if method == "dopri5" else f"_{method}"
+        row[f"ms_per_trajectory{suffix}"] = 1e3 * seconds / 64
+        row[f"cpu_ms_per_trajectory{suffix}"] = 1e3 * CPU[key] / 64
+    if peer_ensemble.missing() is None:
+        peer = peer_child_result(t_end)
+        row["numbalsoda_ms_per_trajectory"] = 1e3 * peer["seconds"] / 64
+        # Same method, same tolerances: the final states must agree (a check on the port and
+        # on our DOP853, not a timing).
+        row["numbalsoda_max_diff"] = float(np.abs(np.array(peer["final"]) - finals["dop853"]).max())
+    return row
 
 
 def vdr_sweep(n: int, t_end: float, workers: int) -> float:
@@ -135,6 +154,27 @@ def _peak_child(n: int) -> None:
     print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 
 
+def _peer_child(t_end: float) -> None:
+    peer = peer_ensemble.kappa_ensemble(FIG5)
+    peer(KAPPAS, t_end, 1e-6, 1e-9)  # compiles
+    out: dict[str, np.ndarray] = {}
+    seconds = timed(lambda: out.update(y=peer(KAPPAS, t_end, 1e-6, 1e-9)))
+    print(json.dumps({"seconds": seconds, "final": out["y"].tolist()}))
+
+
+def peer_child_result(t_end: float) -> dict:
+    """The numbalsoda ensemble, timed in a fresh process: numba's worker threads keep spinning
+    for a while after a ``prange`` loop, and in this process they would take a core from every
+    rayon timing that follows (measured: a 2-thread DOP853 sweep then ran at 1-thread speed)."""
+    out = subprocess.run(
+        [sys.executable, __file__, "--peer-child", str(t_end)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(out.stdout.splitlines()[-1])
+
+
 def peak_memory_mb(n: int) -> float:
     """Peak resident memory [MB] of a fresh process that runs an ``n``-point sweep."""
     out = subprocess.run(
@@ -182,7 +222,11 @@ def main() -> None:
     parser.add_argument("--ensemble", action="store_true", help="the ensemble rows only")
     parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS")
     parser.add_argument("--peak-child", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--peer-child", type=float, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.peer_child:
+        _peer_child(args.peer_child)
+        return
     if args.peak_child:
         _peak_child(args.peak_child)
         return
@@ -233,16 +277,23 @@ def markdown_scaling(r: dict) -> str:
 
 def markdown_ensemble(r: dict) -> list[str]:
     """The ensemble rows: 10 s, 20 s (the benchmarks' span) and 100 s (the figure's)."""
-    e10, e20, e100 = r["ensemble"]
-    return [
-        f"| Fig. 5 ensemble, 64 x kappa in [0.3, 1], rtol 1e-6, t = 0..10 s | "
-        f"{e10['ms_per_trajectory']:.2f} ms per trajectory wall (2 threads); "
-        f"{e10['cpu_ms_per_trajectory']:.2f} ms CPU |",
-        f"| same, t = 0..20 s (the span of the other benchmarks) | "
-        f"{e20['ms_per_trajectory']:.2f} ms wall; {e20['cpu_ms_per_trajectory']:.2f} ms CPU |",
-        f"| same, t = 0..100 s (the figure's span) | {e100['ms_per_trajectory']:.2f} ms wall; "
-        f"{e100['cpu_ms_per_trajectory']:.2f} ms CPU per trajectory |",
-    ]
+    spans = {10.0: "", 20.0: " (the span of the other benchmarks)", 100.0: " (the figure's span)"}
+    rows = []
+    for e in r["ensemble"]:
+        peer = (
+            f"; numbalsoda dop853 in a numba prange loop {e['numbalsoda_ms_per_trajectory']:.2f} "
+            f"ms (final states within {e['numbalsoda_max_diff']:.0e} of our DOP853)"
+            if "numbalsoda_ms_per_trajectory" in e
+            else ""
+        )
+        rows.append(
+            f"| Fig. 5 ensemble, 64 x kappa in [0.3, 1], rtol 1e-6, t = 0..{e['t_end']:g} s"
+            f"{spans.get(e['t_end'], '')} | DOPRI5 {e['ms_per_trajectory']:.2f} ms per "
+            f"trajectory wall on 2 threads ({e['cpu_ms_per_trajectory']:.2f} ms CPU), DOP853 "
+            f"{e['ms_per_trajectory_dop853']:.2f} ms ({e['cpu_ms_per_trajectory_dop853']:.2f} "
+            f"ms CPU){peer} |"
+        )
+    return rows
 
 
 def markdown(r: dict) -> str:
