@@ -261,24 +261,27 @@ fn check_state_decides_the_bob_distance_as_the_exact_geometry_does() {
 
 #[test]
 fn sin_and_cos_together_are_the_separate_values() {
-    // The model's f64 sin_cos (one libm call) must give exactly sin and cos, so that every path
-    // through the model computes the same bits (the switching functions use cos alone).
+    // Every f64 path through the model must compute the same bits for an angle: the right-hand
+    // side takes both angles as a pair, the switching functions cos alone, the observables and
+    // energies sin_cos of one angle (accuracy: tests/model_trig.rs).
     use stickslip::model::Real;
-    for i in -2000..2000 {
-        let x = i as f64 * 0.01237 + 1e-3 * (i as f64).sin();
+    let xs: Vec<f64> = (-2000..2000)
+        .map(|i| i as f64 * 0.01237 + 1e-3 * (i as f64).sin())
+        .chain([0.0, -0.0, 1e-300, 3.0e8, -1e22, f64::MAX])
+        .collect();
+    for (k, &x) in xs.iter().enumerate() {
         let (s, c) = Real::sin_cos(x);
-        assert_eq!(
-            (s.to_bits(), c.to_bits()),
-            (x.sin().to_bits(), x.cos().to_bits()),
-            "{x}"
-        );
-    }
-    for x in [0.0, -0.0, 1e-300, 3.0e8, -1e22, f64::MAX] {
-        let (s, c) = Real::sin_cos(x);
-        assert_eq!(
-            (s.to_bits(), c.to_bits()),
-            (x.sin().to_bits(), x.cos().to_bits()),
-            "{x}"
-        );
+        assert_eq!(Real::sin(x).to_bits(), s.to_bits(), "{x}");
+        assert_eq!(Real::cos(x).to_bits(), c.to_bits(), "{x}");
+        let other = xs[(k * 7 + 3) % xs.len()];
+        let [pair, _] = <f64 as Real>::sin_cos2(x, other);
+        let [_, pair_b] = <f64 as Real>::sin_cos2(other, x);
+        for (ps, pc) in [pair, pair_b] {
+            assert_eq!(
+                (ps.to_bits(), pc.to_bits()),
+                (s.to_bits(), c.to_bits()),
+                "{x}"
+            );
+        }
     }
 }

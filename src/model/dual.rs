@@ -12,6 +12,7 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::real::Real;
+use super::trig;
 
 /// A number `v + d . e` with `N` infinitesimal directions `e`: `v` is the value, `d[j]` the
 /// derivative with respect to the `j`-th seed.
@@ -175,19 +176,19 @@ impl<const N: usize> Real for Dual<N> {
 
     #[inline(always)]
     fn sin(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = trig::sin_cos(self.v);
         self.chain(s, c)
     }
 
     #[inline(always)]
     fn cos(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = trig::sin_cos(self.v);
         self.chain(c, -s)
     }
 
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = trig::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
     }
 

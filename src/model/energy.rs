@@ -27,6 +27,7 @@ use super::state::{
     DX1, DX1_DOT, DX2, DX2_DOT, N_STATES, PHI1, PHI1_DOT, PHI2, PHI2_DOT, THETA1, THETA1_DOT,
     THETA2, THETA2_DOT, X1, X1_DOT, X2, X2_DOT,
 };
+use super::trig;
 
 /// Kinetic and potential energy of one spring pendulum: the bob's kinetic energy, the spring's
 /// elastic energy, the bob's gravitational energy and the repulsion potential `kappa / r`.
@@ -48,7 +49,7 @@ fn pendulum_parts(p: &Params, y: &[f64], i: usize) -> PendulumEnergy {
     } else {
         (p.m2, p.l20, p.kp2, p.L2, p.kappa2)
     };
-    let (sin, cos) = phi.sin_cos();
+    let (sin, cos) = trig::sin_cos(phi);
     let rho = l0 + dx;
     // Time derivative of the bob position (x + rho sin(phi), -rho cos(phi)).
     let vx = x_dot + dx_dot * sin + rho * phi_dot * cos;

@@ -14,6 +14,7 @@ use super::state::{
     DX1, DX1_DOT, DX2, DX2_DOT, N_DOF, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1,
     X1_DOT, X2, X2_DOT,
 };
+use super::trig;
 
 /// All force and geometry terms of Eq. (1)-(5) at one state, in SI units.
 ///
@@ -128,12 +129,13 @@ fn tension<T: Real>(kp: f64, cp: f64, dx: T, dx_dot: T) -> T {
     dx * kp + dx_dot * cp
 }
 
-/// Spring force, bob position and repelling force of one pendulum hanging from a block at `x`.
+/// Spring force, bob position and repelling force of one pendulum hanging from a block at `x`,
+/// given `(sin phi, cos phi)` of its angle.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn pendulum<T: Real>(
     x: T,
-    phi: T,
+    (sin, cos): (T, T),
     dx: T,
     dx_dot: T,
     l0: f64,
@@ -142,7 +144,6 @@ fn pendulum<T: Real>(
     depth: f64,
     kappa: f64,
 ) -> Pendulum<T> {
-    let (sin, cos) = phi.sin_cos();
     let rho = dx + l0;
     let t = tension(kp, cp, dx, dx_dot);
     let xp = x + rho * sin;
@@ -267,11 +268,12 @@ impl<T: Real> Forces<T> {
     #[inline]
     pub fn frictionless(p: &Params, y: &[T]) -> Forces<T> {
         let y = &y[..super::state::N_STATES];
+        let [trig1, trig2] = T::sin_cos2(y[PHI1], y[PHI2]);
         let pen1 = pendulum(
-            y[X1], y[PHI1], y[DX1], y[DX1_DOT], p.l10, p.kp1, p.cp1, p.L1, p.kappa1,
+            y[X1], trig1, y[DX1], y[DX1_DOT], p.l10, p.kp1, p.cp1, p.L1, p.kappa1,
         );
         let pen2 = pendulum(
-            y[X2], y[PHI2], y[DX2], y[DX2_DOT], p.l20, p.kp2, p.cp2, p.L2, p.kappa2,
+            y[X2], trig2, y[DX2], y[DX2_DOT], p.l20, p.kp2, p.cp2, p.L2, p.kappa2,
         );
         let coupling = coupling(p, y);
         let p1x = p_1x(p, y);
@@ -344,8 +346,8 @@ impl<T: Real> Forces<T> {
 /// If `y` has fewer than 16 components.
 #[inline]
 pub fn normal_forces(p: &Params, y: &[f64]) -> [f64; 2] {
-    let q1y = tension(p.kp1, p.cp1, y[DX1], y[DX1_DOT]) * y[PHI1].cos();
-    let q2y = tension(p.kp2, p.cp2, y[DX2], y[DX2_DOT]) * y[PHI2].cos();
+    let q1y = tension(p.kp1, p.cp1, y[DX1], y[DX1_DOT]) * trig::cos(y[PHI1]);
+    let q2y = tension(p.kp2, p.cp2, y[DX2], y[DX2_DOT]) * trig::cos(y[PHI2]);
     [
         p.M1 * p.g + p_y(p.k1y, p.c1y, p.l1x, y[THETA1], y[THETA1_DOT]) + q1y,
         p.M2 * p.g + p_y(p.k2y, p.c2y, p.l2x, y[THETA2], y[THETA2_DOT]) + q2y,
@@ -364,9 +366,10 @@ pub fn normal_forces(p: &Params, y: &[f64]) -> [f64; 2] {
 /// If `y` or `f` has fewer than 16 components.
 #[inline]
 pub fn normal_forces_with_rates(p: &Params, y: &[f64], f: &[f64]) -> ([f64; 2], [f64; 2]) {
+    let [trig1, trig2] = trig::sin_cos2(y[PHI1], y[PHI2]);
     let one = |m: f64, k: f64, c: f64, lx: f64, kp: f64, cp: f64, [th, dx, phi]: [usize; 3]| {
         let (th_dot, dx_dot, phi_dot) = (y[th + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
-        let (sin, cos) = y[phi].sin_cos();
+        let (sin, cos) = if phi == PHI1 { trig1 } else { trig2 };
         let t = tension(kp, cp, y[dx], dx_dot);
         let n = m * p.g + p_y(k, c, lx, y[th], th_dot) + t * cos;
         let t_dot = tension(kp, cp, dx_dot, f[dx + N_DOF]);
@@ -397,8 +400,7 @@ pub struct BlockLoad {
 /// If `y` has fewer than 16 components.
 #[inline]
 pub fn block_loads(p: &Params, y: &[f64]) -> [BlockLoad; 2] {
-    let (sin1, cos1) = y[PHI1].sin_cos();
-    let (sin2, cos2) = y[PHI2].sin_cos();
+    let [(sin1, cos1), (sin2, cos2)] = trig::sin_cos2(y[PHI1], y[PHI2]);
     let t1 = tension(p.kp1, p.cp1, y[DX1], y[DX1_DOT]);
     let t2 = tension(p.kp2, p.cp2, y[DX2], y[DX2_DOT]);
     let coupling = coupling(p, y);

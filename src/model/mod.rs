@@ -44,6 +44,7 @@ pub mod state;
 pub mod stick_slip;
 pub mod switch_friction;
 pub mod switching;
+pub mod trig;
 
 pub use dual::Dual;
 pub use equilibrium::{refine, EquilibriumError, NewtonOptions, Stability};

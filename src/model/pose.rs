@@ -4,6 +4,7 @@ use super::dual::Dual;
 use super::params::Params;
 use super::real::Real;
 use super::state::{DX1, DX2, N_STATES, PHI1, PHI2, X1, X2};
+use super::trig;
 
 /// A pendulum in its lower half within this angle of the vertical (rad, about 3 degrees) is
 /// "hanging" even when it is not balanced on the repulsion (friction and the partner's pull
@@ -53,8 +54,8 @@ impl Pose {
             (y[X2], y[PHI2], y[DX2], p.l20, p.L2, p.m2, p.kappa2)
         };
         let rho = l0 + dx;
-        let height = depth - rho * phi.cos();
-        let kind = if phi.cos() < 0.0 {
+        let height = depth - rho * trig::cos(phi);
+        let kind = if trig::cos(phi) < 0.0 {
             PoseKind::Inverted
         } else if height < 0.0 {
             PoseKind::BelowBody

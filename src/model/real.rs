@@ -4,7 +4,9 @@
 //! integration and forward-mode dual numbers ([`crate::model::dual::Dual`]) for the exact
 //! Jacobian (Griewank & Walther, *Evaluating Derivatives*, 2nd ed., SIAM 2008, Ch. 3). The generic
 //! code is monomorphised, so the `f64` instance compiles to the same instructions as hand-written
-//! `f64` code: every method of the `f64` implementation is the inherent `f64` method, and the
+//! `f64` code: every method of the `f64` implementation is the inherent `f64` method (the
+//! trigonometric ones are [`crate::model::trig`]'s, which every `f64` use of the model's angles
+//! shares, so that values computed in different places agree to the bit), and the
 //! model writes each product with the state-dependent factor on the left (`x * k` instead of
 //! `k * x`), which IEEE 754 guarantees to give the same bits because `+` and `*` are commutative
 //! (not associative: the grouping of every sum and product is kept as in the `f64` formulas).
@@ -15,6 +17,8 @@
 
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use super::trig;
 
 /// A real scalar for the model equations: `f64`, or a number carrying derivatives with it.
 ///
@@ -44,6 +48,12 @@ pub trait Real:
     fn cos(self) -> Self;
     /// Sine and cosine together, `(sin, cos)`.
     fn sin_cos(self) -> (Self, Self);
+    /// Sine and cosine of two angles, `[(sin a, cos a), (sin b, cos b)]`: the right-hand side
+    /// needs both pendulum angles, and `f64` evaluates the pair side by side
+    /// ([`crate::model::trig`]). Each pair is the same as [`Real::sin_cos`] of its angle.
+    fn sin_cos2(a: Self, b: Self) -> [(Self, Self); 2] {
+        [a.sin_cos(), b.sin_cos()]
+    }
     /// Hyperbolic tangent.
     fn tanh(self) -> Self;
     /// Square root.
@@ -69,17 +79,22 @@ impl Real for f64 {
 
     #[inline(always)]
     fn sin(self) -> Self {
-        f64::sin(self)
+        trig::sin_cos(self).0
     }
 
     #[inline(always)]
     fn cos(self) -> Self {
-        f64::cos(self)
+        trig::cos(self)
     }
 
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        sin_cos_f64(self)
+        trig::sin_cos(self)
+    }
+
+    #[inline(always)]
+    fn sin_cos2(a: Self, b: Self) -> [(Self, Self); 2] {
+        trig::sin_cos2(a, b)
     }
 
     #[inline(always)]
@@ -106,30 +121,4 @@ impl Real for f64 {
     fn powf(self, e: f64) -> Self {
         f64::powf(self, e)
     }
-}
-
-/// `(sin x, cos x)` in one call of glibc's `sincos`, which shares the argument reduction.
-///
-/// `f64::sin_cos` is two calls that LLVM fuses into one `sincos` only when both land in the same
-/// basic block after inlining, which changes with unrelated edits elsewhere in the crate: the
-/// right-hand side then loses about 10% (two trigonometric pairs per evaluation). glibc's
-/// `sincos` runs the algorithms of its `sin` and `cos`, so the values are those of the two
-/// calls (`tests/model_system.rs` checks this through the switching functions).
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-#[inline(always)]
-fn sin_cos_f64(x: f64) -> (f64, f64) {
-    extern "C" {
-        fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
-    }
-    let (mut s, mut c) = (0.0, 0.0);
-    // SAFETY: glibc's sincos writes one f64 through each pointer, both valid and exclusive.
-    unsafe { sincos(x, &mut s, &mut c) };
-    (s, c)
-}
-
-/// `f64::sin_cos` where glibc's `sincos` is not known to be available.
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-#[inline(always)]
-fn sin_cos_f64(x: f64) -> (f64, f64) {
-    x.sin_cos()
 }

@@ -25,6 +25,7 @@ use super::params::{ParamError, Params};
 use super::parts::{Layout, Parts, PartsError};
 use super::real::Real;
 use super::stick_slip::SINGULAR_FRACTION;
+use super::trig;
 use crate::ode::System;
 
 /// Why a reduced model could not be built.
@@ -292,7 +293,7 @@ impl ReducedModel {
             n += y[s.theta] * s.ky_lx + y[s.theta_dot] * s.cy_lx;
         }
         if s.pendulum {
-            n += (y[s.dx] * s.kp + y[s.dx_dot] * s.cp) * y[s.phi].cos();
+            n += (y[s.dx] * s.kp + y[s.dx_dot] * s.cp) * trig::cos(y[s.phi]);
         }
         n
     }
@@ -415,7 +416,7 @@ impl ReducedModel {
                 ));
             }
             if s.repulsion && s.kappa != 0.0 {
-                let (sin, cos) = y[s.phi].sin_cos();
+                let (sin, cos) = trig::sin_cos(y[s.phi]);
                 let rho = s.l0 + y[s.dx];
                 let r = (y[s.x] + rho * sin).hypot(s.depth - rho * cos);
                 if r <= SINGULAR_FRACTION * s.depth {

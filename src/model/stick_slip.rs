@@ -13,6 +13,7 @@ use super::params::{ParamError, Params};
 use super::real::Real;
 use super::rhs::rhs;
 use super::state::{DX1, DX2, N_DOF, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
+use super::trig;
 use crate::ode::System;
 
 /// Relative threshold below which a pendulum length `l_i0 + dx_i` (relative to `l_i0`) or a
@@ -202,7 +203,7 @@ pub fn admissible(p: &Params, y: &[f64]) -> Result<(), String> {
         if d2 > (rho + gap) * (rho + gap) || (rho > gap && d2 < (rho - gap) * (rho - gap)) {
             continue;
         }
-        let (sin, cos) = phi.sin_cos();
+        let (sin, cos) = trig::sin_cos(phi);
         let r = (x + rho * sin).hypot(depth - rho * cos);
         if r <= SINGULAR_FRACTION * depth {
             return Err(format!(
