@@ -22,7 +22,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion, SamplingMode};
-use stickslip::model::{rhs, Params, StickSlip, N_STATES};
+use stickslip::model::{Params, StickSlip, N_STATES};
 use stickslip::ode::step::{error_norm, rk_step, StepWork, Tolerances};
 use stickslip::ode::{DenseSegment, System, DOPRI5};
 
@@ -117,7 +117,7 @@ fn bench_step(c: &mut Criterion) {
         let mut d = [0.0; N_STATES];
         b.iter(|| {
             for _ in 0..6 {
-                rhs(black_box(&sys.params), black_box(&Y_SLIP), &mut d);
+                black_box(&sys).rhs(0.0, black_box(&Y_SLIP), &mut d);
                 black_box(&d);
             }
         })
@@ -250,7 +250,7 @@ fn overhead_report() {
                 secs(|| drop(black_box(run(black_box(&sys), &opts)))),
                 secs(|| {
                     for y in black_box(&states) {
-                        rhs(black_box(&sys.params), y, &mut d);
+                        black_box(&sys).rhs(0.0, y, &mut d);
                         black_box(&d);
                     }
                 }),
@@ -259,7 +259,7 @@ fn overhead_report() {
                         for ((a, yi), di) in y_in.iter_mut().zip(y).zip(&d) {
                             *a = yi + zero * di;
                         }
-                        rhs(black_box(&sys.params), &y_in, &mut d);
+                        black_box(&sys).rhs(0.0, &y_in, &mut d);
                     }
                     black_box(&d);
                 }),

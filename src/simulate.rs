@@ -290,7 +290,7 @@ pub fn simulate_run(
     let solution = match friction {
         Friction::Tanh => {
             let sys = StickSlip::new(*params)?;
-            let events = make_events(&sys.params, events)?;
+            let events = make_events(sys.params(), events)?;
             run.solve(&sys, &events, interrupt)
         }
         Friction::Switch => {

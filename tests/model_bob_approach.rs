@@ -111,5 +111,5 @@ fn the_step_limit_is_far_above_the_steps_of_the_papers_cases() {
     y[8] = 0.07;
     y[10] = 0.2;
     y[11] = -0.02;
-    assert!(bob_step_limit(&sys.params, &y, 0.1) >= 0.1);
+    assert!(bob_step_limit(sys.params(), &y, 0.1) >= 0.1);
 }

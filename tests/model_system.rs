@@ -25,7 +25,7 @@ fn new_validates_parameters() {
     })
     .unwrap_err();
     assert_eq!(err.field, "B2");
-    assert_eq!(StickSlip::default().params, Params::default());
+    assert_eq!(*StickSlip::default().params(), Params::default());
 }
 
 #[test]
@@ -36,13 +36,13 @@ fn system_wraps_the_rhs_and_the_normal_forces() {
     let mut a = [0.0; N_STATES];
     let mut b = [0.0; N_STATES];
     sys.rhs(3.0, &y, &mut a);
-    rhs(&sys.params, &y, &mut b);
+    rhs(sys.params(), &y, &mut b);
     assert_eq!(a, b);
 
     assert_eq!(sys.n_switches(), 2);
     let mut n = [0.0; 2];
     sys.switches(0.0, &y, &mut n);
-    let f = Forces::new(&sys.params, &y);
+    let f = Forces::new(sys.params(), &y);
     assert_eq!(n, [f.N1, f.N2]);
 }
 
@@ -72,7 +72,7 @@ fn admissible_states_pass_check_state() {
 fn check_state_flags_a_zero_length_spring() {
     let sys = StickSlip::default();
     let mut y = sample_state();
-    y[7] = -sys.params.l20; // l20 + dx2 = 0
+    y[7] = -sys.params().l20; // l20 + dx2 = 0
     let msg = sys.check_state(1.234, &y).unwrap_err();
     assert!(
         msg.contains("pendulum 2 spring length l20 + dx2 = 0e0 m"),
@@ -84,7 +84,7 @@ fn check_state_flags_a_zero_length_spring() {
     );
 
     let mut y = sample_state();
-    y[3] = -sys.params.l10 + 3e-7;
+    y[3] = -sys.params().l10 + 3e-7;
     let msg = sys.check_state(2.5, &y).unwrap_err();
     assert!(msg.starts_with("pendulum 1 spring length"), "{msg}");
     assert!(
@@ -92,7 +92,7 @@ fn check_state_flags_a_zero_length_spring() {
         "the failure, not the model, states the time: {msg}"
     );
     // Just above the threshold 1e-6 l10 the state is still admissible.
-    y[3] = -sys.params.l10 * (1.0 - 1e-5);
+    y[3] = -sys.params().l10 * (1.0 - 1e-5);
     assert_eq!(sys.check_state(2.5, &y), Ok(()));
 }
 
@@ -101,7 +101,7 @@ fn check_state_flags_a_bob_on_its_repelling_body() {
     let sys = StickSlip::default();
     let mut y = [0.0; N_STATES];
     // Hanging straight down with length L1 puts bob 1 on (0, -L1).
-    y[3] = sys.params.L1 - sys.params.l10;
+    y[3] = sys.params().L1 - sys.params().l10;
     let msg = sys.check_state(0.5, &y).unwrap_err();
     assert!(msg.starts_with("bob 1 reached its repelling body"), "{msg}");
     assert!(
@@ -232,7 +232,7 @@ fn check_state_decides_the_bob_distance_as_the_exact_geometry_does() {
     // check_state must flag exactly the states whose distance, computed directly from the bob
     // position (x1 + rho sin phi1, -rho cos phi1), is at most the threshold.
     let sys = StickSlip::default();
-    let p = sys.params;
+    let p = *sys.params();
     let mut checked = [0usize; 2];
     for i in 0..400 {
         let phi = -1.2 + 2.4 * (i as f64) / 400.0;

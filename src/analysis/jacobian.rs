@@ -72,7 +72,7 @@ impl Jacobian for StickSlip {
         let y: &[f64; N_STATES] = y[..N_STATES].try_into().expect("state of length 16");
         let mut f = [0.0; N_STATES];
         let mut j = [[0.0; N_STATES]; N_STATES];
-        rhs_and_jacobian(&self.params, y, &mut f, &mut j);
+        rhs_and_jacobian(self.params(), y, &mut f, &mut j);
         dydt[..N_STATES].copy_from_slice(&f);
         for (row, out) in j.iter().zip(jac.chunks_exact_mut(N_STATES)) {
             out.copy_from_slice(row);
@@ -83,7 +83,7 @@ impl Jacobian for StickSlip {
         // One seed: the derivative part of f(y + e v) is J v.
         let yd: [Dual<1>; N_STATES] = std::array::from_fn(|j| Dual { v: y[j], d: [v[j]] });
         let mut fd = [Dual::<1>::ZERO; N_STATES];
-        rhs_generic(&self.params, &yd, &mut fd);
+        rhs_generic(self.params(), &yd, &mut fd);
         for (o, f) in out.iter_mut().zip(&fd) {
             *o = f.d[0];
         }

@@ -98,7 +98,7 @@ pub fn model_periodic_orbit(
     match friction {
         Friction::Tanh => {
             let sys = StickSlip::new(*params)?;
-            let events = make_events(&sys.params, &specs)?;
+            let events = make_events(sys.params(), &specs)?;
             periodic_orbit(&sys, 0.0, y_guess, &events[0], opts, interrupt)
         }
         Friction::Switch => {

@@ -15,7 +15,8 @@
 
 use super::jacobian::Jacobian;
 use crate::model::{
-    kinetic_coefficient, rhs_given_blocks, BlockMode, Dual, Forces, Real, SwitchFriction, N_STATES,
+    kinetic_coefficient, rhs_given_blocks, BlockMode, Dual, Forces, Real, Reciprocals,
+    SwitchFriction, N_STATES,
 };
 
 /// The right-hand side of `sys` in its current mode, for any scalar type.
@@ -41,7 +42,7 @@ pub fn switch_rhs_generic<T: Real>(sys: &SwitchFriction, y: &[T], dydt: &mut [T]
             }
         }
     });
-    rhs_given_blocks(p, y, &f, x_dd, dydt);
+    rhs_given_blocks(p, &Reciprocals::of(p), y, &f, x_dd, dydt);
 }
 
 impl Jacobian for SwitchFriction {

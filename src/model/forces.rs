@@ -203,15 +203,16 @@ pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) ->
     normal * mu_st * (T::constant(1.0) / (speed * delta + 1.0))
 }
 
-/// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`.
+/// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`, with
+/// `inv_eps = 1 / eps`.
 ///
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
 /// The step is decided on the value of `N`, so at `N = 0` exactly (where Eq. (2) gives 0) the
 /// derivative returned is the one of the contact-lost side, zero.
 #[inline]
-fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, eps: f64) -> T {
+fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, inv_eps: f64) -> T {
     if n.value() > 0.0 {
-        kinetic_friction(n * (v_rel * (1.0 / eps)).tanh(), v_rel.abs(), mu_st, delta)
+        kinetic_friction(n * (v_rel * inv_eps).tanh(), v_rel.abs(), mu_st, delta)
     } else {
         T::constant(0.0)
     }
@@ -252,9 +253,19 @@ impl<T: Real> Forces<T> {
     /// If `y` has fewer than 16 components.
     #[inline]
     pub fn new(p: &Params, y: &[T]) -> Forces<T> {
+        Self::new_with(p, 1.0 / p.eps, y)
+    }
+
+    /// [`Forces::new`] with `inv_eps = 1 / p.eps` given (see [`crate::model::Reciprocals`]).
+    ///
+    /// # Panics
+    ///
+    /// If `y` has fewer than 16 components.
+    #[inline]
+    pub fn new_with(p: &Params, inv_eps: f64, y: &[T]) -> Forces<T> {
         let mut f = Self::frictionless(p, y);
-        f.Ffr1 = friction(f.N1, f.v_rel1, p.mu1_st, p.delta1, p.eps);
-        f.Ffr2 = friction(f.N2, f.v_rel2, p.mu2_st, p.delta2, p.eps);
+        f.Ffr1 = friction(f.N1, f.v_rel1, p.mu1_st, p.delta1, inv_eps);
+        f.Ffr2 = friction(f.N2, f.v_rel2, p.mu2_st, p.delta2, inv_eps);
         f
     }
 

@@ -27,6 +27,7 @@
 use super::forces::Forces;
 use super::params::Params;
 use super::real::Real;
+use super::reciprocals::Reciprocals;
 use super::state::{
     DX1_DOT, DX2_DOT, N_DOF, N_STATES, PHI1_DOT, PHI2_DOT, THETA1, THETA1_DOT, THETA2, THETA2_DOT,
     X1_DOT, X2_DOT,
@@ -43,7 +44,18 @@ use super::state::{
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline]
 pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
-    rhs_generic(p, y, dydt);
+    rhs_with(p, &Reciprocals::of(p), y, dydt);
+}
+
+/// [`rhs`] with the reciprocals of `p` given (`inv = Reciprocals::of(p)`), for a caller that
+/// evaluates the same parameters many times; the same bits as [`rhs`].
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline]
+pub fn rhs_with(p: &Params, inv: &Reciprocals, y: &[f64], dydt: &mut [f64]) {
+    rhs_generic_with(p, inv, y, dydt);
 }
 
 /// [`rhs`] for any scalar type [`Real`]: with [`crate::model::dual::Dual`] numbers it carries the
@@ -54,16 +66,26 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline]
 pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
-    let f = Forces::new(p, y);
+    rhs_generic_with(p, &Reciprocals::of(p), y, dydt);
+}
+
+/// [`rhs_generic`] with the reciprocals of `p` given (`inv = Reciprocals::of(p)`).
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline]
+pub fn rhs_generic_with<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &mut [T]) {
+    let f = Forces::new_with(p, inv.eps, y);
     // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
     let [h1, h2] = f.block_forces();
-    let x_dd = [(h1 + f.Ffr1) * (1.0 / p.M1), (h2 + f.Ffr2) * (1.0 / p.M2)];
-    rhs_given_blocks(p, y, &f, x_dd, dydt);
+    let x_dd = [(h1 + f.Ffr1) * inv.M[0], (h2 + f.Ffr2) * inv.M[1]];
+    rhs_given_blocks(p, inv, y, &f, x_dd, dydt);
 }
 
 /// The rest of the right-hand side once the block accelerations `x_dd = [x1'', x2'']` are known:
 /// velocities, pressing bodies and pendulums of Eq. (1), which see the blocks' motion through
-/// `x_i''` only.
+/// `x_i''` only. `inv` is `Reciprocals::of(p)`.
 ///
 /// The friction law enters Eq. (1) only through the block accelerations, so both the regularised
 /// law ([`rhs_generic`]) and the event-driven one (where a sticking block has `x_i'' = 0`,
@@ -73,7 +95,14 @@ pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
 ///
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline]
-pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2], dydt: &mut [T]) {
+pub fn rhs_given_blocks<T: Real>(
+    p: &Params,
+    inv: &Reciprocals,
+    y: &[T],
+    f: &Forces<T>,
+    x_dd: [T; 2],
+    dydt: &mut [T],
+) {
     // Slicing once lets the compiler drop the bounds checks on the constant indices below.
     let y = &y[..N_STATES];
     let dydt = &mut dydt[..N_STATES];
@@ -83,9 +112,9 @@ pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2
 
     // Eq. (1), pressing bodies: B_i theta_i'' + c_i theta_i' + k_i theta_i = -l_iy P_ix - l_ix P_iy.
     let theta1_dd =
-        (y[THETA1_DOT] * -p.c1 - y[THETA1] * p.k1 - f.P1x * p.l1y - f.P1y * p.l1x) * (1.0 / p.B1);
+        (y[THETA1_DOT] * -p.c1 - y[THETA1] * p.k1 - f.P1x * p.l1y - f.P1y * p.l1x) * inv.B[0];
     let theta2_dd =
-        (y[THETA2_DOT] * -p.c2 - y[THETA2] * p.k2 - f.P2x * p.l2y - f.P2y * p.l2x) * (1.0 / p.B2);
+        (y[THETA2_DOT] * -p.c2 - y[THETA2] * p.k2 - f.P2x * p.l2y - f.P2y * p.l2x) * inv.B[1];
 
     // Eq. (1), bobs, projected on e_r and e_phi (see the module docs).
     let (dx1_dd, phi1_dd) = bob(
@@ -99,6 +128,7 @@ pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2
         f.F1x,
         f.F1y,
         p.m1,
+        inv.m[0],
         p.g,
     );
     let (dx2_dd, phi2_dd) = bob(
@@ -112,6 +142,7 @@ pub fn rhs_given_blocks<T: Real>(p: &Params, y: &[T], f: &Forces<T>, x_dd: [T; 2
         f.F2x,
         f.F2y,
         p.m2,
+        inv.m[1],
         p.g,
     );
 
@@ -141,10 +172,10 @@ fn bob<T: Real>(
     fx: T,
     fy: T,
     m: f64,
+    inv_m: f64,
     g: f64,
 ) -> (T, T) {
     let mg = m * g;
-    let inv_m = 1.0 / m;
     let radial = (-tension + cos * mg + fx * sin - fy * cos) * inv_m;
     let tangential = (sin * -mg + fx * cos + fy * sin) * inv_m;
     let dx_dd = rho * phi_dot * phi_dot - x_dd * sin + radial;

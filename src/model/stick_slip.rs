@@ -11,7 +11,8 @@ use super::forces::{normal_forces, normal_forces_with_rates};
 use super::jacobian::rhs_and_jacobian_flat;
 use super::params::{ParamError, Params};
 use super::real::Real;
-use super::rhs::rhs;
+use super::reciprocals::Reciprocals;
+use super::rhs::rhs_with;
 use super::state::{DX1, DX2, N_DOF, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
 use super::trig;
 use crate::ode::System;
@@ -23,8 +24,10 @@ pub const SINGULAR_FRACTION: f64 = 1e-6;
 /// The two coupled stick-slip oscillators with spring pendulums of Eq. (1)-(5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StickSlip {
-    /// The model parameters. Construct through [`StickSlip::new`] to have them validated.
-    pub params: Params,
+    /// The model parameters, validated by [`StickSlip::new`].
+    params: Params,
+    /// Their reciprocals, kept with them so that no evaluation divides by a constant.
+    inv: Reciprocals,
 }
 
 impl StickSlip {
@@ -35,16 +38,22 @@ impl StickSlip {
     /// The [`ParamError`] of [`Params::validate`], naming the first invalid field.
     pub fn new(params: Params) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self {
+            params,
+            inv: Reciprocals::of(&params),
+        })
+    }
+
+    /// The model parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
     }
 }
 
 impl Default for StickSlip {
     /// The system with the paper's Section 2 parameters.
     fn default() -> Self {
-        Self {
-            params: Params::default(),
-        }
+        Self::new(Params::default()).expect("the paper's parameters are valid")
     }
 }
 
@@ -55,7 +64,7 @@ impl System for StickSlip {
 
     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
         // The model is autonomous: the belt moves at constant speed.
-        rhs(&self.params, y, dydt);
+        rhs_with(&self.params, &self.inv, y, dydt);
     }
 
     /// Two switching functions, the normal forces `[N1, N2]` whose zeros switch friction.

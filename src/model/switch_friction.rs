@@ -43,6 +43,7 @@ use super::mode::{BlockMode, Mode};
 use super::observables::Observable;
 use super::params::{ParamError, Params};
 use super::real::Real;
+use super::reciprocals::Reciprocals;
 use super::rhs::rhs_given_blocks;
 use super::state::{N_STATES, X1_DOT, X2_DOT};
 use super::stick_slip::{admissible, bob_step_limit};
@@ -138,12 +139,12 @@ pub fn rhs_in_mode<T: Real>(p: &Params, mode: Mode, y: &[T], dydt: &mut [T]) {
     let h = f.block_forces();
     let normal = [f.N1, f.N2];
     let v_rel = [f.v_rel1, f.v_rel2];
-    let mass = [p.M1, p.M2];
+    let inv = Reciprocals::of(p);
     let x_dd = [0, 1].map(|b| match mode.0[b] {
         BlockMode::Stick => T::constant(0.0),
-        m => (h[b] + block_friction(p, b, m, normal[b], h[b], v_rel[b])) * (1.0 / mass[b]),
+        m => (h[b] + block_friction(p, b, m, normal[b], h[b], v_rel[b])) * inv.M[b],
     });
-    rhs_given_blocks(p, y, &f, x_dd, dydt);
+    rhs_given_blocks(p, &inv, y, &f, x_dd, dydt);
 }
 
 /// The friction forces `[Ffr1, Ffr2]` at state `y` in mode `mode`.
