@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import time
@@ -151,7 +150,12 @@ def dask_overhead(n: int, t_end: float) -> dict[str, float]:
 def _peak_child(n: int) -> None:
     grid = {"v_dr": np.linspace(0.01, 0.5, n)}
     sweep(FIG5.replace(), grid, (0.0, 0.02), measures=("final_state",), progress=False)
-    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    # VmHWM, not ru_maxrss: Linux carries ru_maxrss over from the parent through fork and
+    # exec, so a child of a large benchmark process reported the parent's size (294 MB here
+    # for every sweep size, after the Dask and numba timings had grown the parent).
+    with open("/proc/self/status") as f:
+        kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+    print(kb)
 
 
 def _peer_child(t_end: float) -> None:
