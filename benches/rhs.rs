@@ -4,7 +4,10 @@
 //!
 //! `bare` is the yardstick: the same eight accelerations written as one straight-line function
 //! with the minimum of operations (2 sin, 2 cos, 2 sqrt, 2 tanh, no intermediate struct, shared
-//! reciprocals) and the same `&Params` input. `rhs / bare` is the price of the abstraction
+//! reciprocals) and the same `&Params` input. It takes its sines and cosines from the model's
+//! own two-lane kernel (`stickslip::model::trig`), so that the ratio prices the abstraction, not
+//! the elementary functions (with glibc's `sin_cos` per angle, `bare` was slower than the model:
+//! 0.73-0.82 on 2026-12-18). `rhs / bare` is the price of the abstraction
 //! (`Forces` struct, helper functions, slices); the target is at most 1.5.
 //!
 //! Run: `cargo bench --bench rhs`. Every input goes through `black_box`, so nothing is folded at
@@ -14,7 +17,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion, Throughput};
-use stickslip::model::{normal_forces, rhs, Forces, Observable, Params, StickSlip, N_STATES};
+use stickslip::model::{normal_forces, rhs, trig, Forces, Observable, Params, StickSlip, N_STATES};
 use stickslip::ode::System;
 
 #[allow(dead_code)]
@@ -39,8 +42,7 @@ fn y_stick(p: &Params) -> [f64; N_STATES] {
 #[allow(non_snake_case)]
 fn bare(p: &Params, y: &[f64; N_STATES], d: &mut [f64; N_STATES]) {
     let [x1, th1, ph1, dx1, x2, th2, ph2, dx2, v1, w1, om1, u1, v2, w2, om2, u2] = *y;
-    let (s1, c1) = ph1.sin_cos();
-    let (s2, c2) = ph2.sin_cos();
+    let [(s1, c1), (s2, c2)] = trig::sin_cos2(ph1, ph2);
     let rho1 = p.l10 + dx1;
     let rho2 = p.l20 + dx2;
     let t1 = p.kp1 * dx1 + p.cp1 * u1;
