@@ -5,7 +5,7 @@
 //! `bare` is the yardstick: the same eight accelerations written as one straight-line function
 //! with the minimum of operations (2 sin, 2 cos, 2 sqrt, 2 tanh, no intermediate struct, shared
 //! reciprocals) and the same `&Params` input. It takes its sines and cosines from the model's
-//! own two-lane kernel (`stickslip::model::trig`), so that the ratio prices the abstraction, not
+//! own inline kernel (`stickslip::model::trig`), so that the ratio prices the abstraction, not
 //! the elementary functions (with glibc's `sin_cos` per angle, `bare` was slower than the model:
 //! 0.73-0.82 on 2026-12-18). `rhs / bare` is the price of the abstraction
 //! (`Forces` struct, helper functions, slices); the target is at most 1.5.

@@ -54,8 +54,9 @@ impl Pose {
             (y[X2], y[PHI2], y[DX2], p.l20, p.L2, p.m2, p.kappa2)
         };
         let rho = l0 + dx;
-        let height = depth - rho * trig::cos(phi);
-        let kind = if trig::cos(phi) < 0.0 {
+        let cos = trig::cos(phi);
+        let height = depth - rho * cos;
+        let kind = if cos < 0.0 {
             PoseKind::Inverted
         } else if height < 0.0 {
             PoseKind::BelowBody

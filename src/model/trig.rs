@@ -1,5 +1,10 @@
-//! `sin` and `cos` of the model's angles: both pendulum angles `phi_1, phi_2` in one pass of
-//! straight-line code that the compiler runs in two SIMD lanes.
+//! `sin` and `cos` of the model's angles, inline, so that the two pendulum angles `phi_1, phi_2`
+//! are computed side by side.
+//!
+//! [`sin_cos2`] gives both angles of an evaluation inline, where their dependency chains
+//! (reduction, polynomials, quadrant) overlap in the out-of-order core with each other and with
+//! the rest of the right-hand side. The compiler keeps the code scalar (perf annotate shows
+//! `vmulsd`): the gain is the inlining and the overlap, not SIMD.
 //!
 //! Every evaluation of Eq. (1)-(4) needs `sin phi_i` and `cos phi_i` of both pendulums (the
 //! bob positions of Eq. (4), the spring forces `Q_i`). Two calls of the C library's `sincos`
@@ -67,7 +72,33 @@ const C: [f64; 7] = [
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    sin_cos2(x, x)[0]
+    // NaN fails the test too and goes to the library.
+    if x.abs() <= REDUCTION_LIMIT {
+        reduced(x)
+    } else {
+        library(x)
+    }
+}
+
+/// `[(sin a, cos a), (sin b, cos b)]`, each pair the same bits as [`sin_cos`] of it alone.
+///
+/// One range test for both angles keeps the two kernels in one straight-line block: with a
+/// test and a cold library call per angle (two `sin_cos` calls), a Fig. 5 run was 16 % slower
+/// (1.05 against 0.91 ms, the same bits).
+#[inline(always)]
+pub fn sin_cos2(a: f64, b: f64) -> [(f64, f64); 2] {
+    // `!(<=)` also sends NaN to the library.
+    if !(a.abs() <= REDUCTION_LIMIT && b.abs() <= REDUCTION_LIMIT) {
+        return pair_slow(a, b);
+    }
+    [reduced(a), reduced(b)]
+}
+
+/// [`sin_cos2`] when an angle is out of range: each through [`sin_cos`].
+#[cold]
+#[inline(never)]
+fn pair_slow(a: f64, b: f64) -> [(f64, f64); 2] {
+    [sin_cos(a), sin_cos(b)]
 }
 
 /// `cos x`, the same bits as `sin_cos(x).1`.
@@ -76,69 +107,40 @@ pub fn cos(x: f64) -> f64 {
     sin_cos(x).1
 }
 
-/// `[(sin a, cos a), (sin b, cos b)]`, each pair the same bits as [`sin_cos`] of it alone.
-#[inline(always)]
-pub fn sin_cos2(a: f64, b: f64) -> [(f64, f64); 2] {
-    // `!(<=)` also sends NaN to the library.
-    if !(a.abs() <= REDUCTION_LIMIT && b.abs() <= REDUCTION_LIMIT) {
-        return [one(a), one(b)];
-    }
-    reduced_pair(a, b)
-}
-
-/// One angle on the slow path: the same bits as in a pair in range, or the C library's.
+/// The C library's `sincos`, outside the reduction range and for NaN and infinities.
 #[cold]
 #[inline(never)]
-fn one(x: f64) -> (f64, f64) {
-    if x.abs() <= REDUCTION_LIMIT {
-        reduced_pair(x, x)[0]
-    } else {
-        x.sin_cos()
-    }
+fn library(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
-/// The two-lane kernel, for `|a|, |b| <= REDUCTION_LIMIT`.
+/// The reduction and polynomials, for `|x| <= REDUCTION_LIMIT`.
 #[inline(always)]
-fn reduced_pair(a: f64, b: f64) -> [(f64, f64); 2] {
-    let x = [a, b];
-    let mut out = [(0.0, 0.0); 2];
-    // Two independent lanes of the same straight-line code: the compiler vectorises them.
-    let mut s = [0.0; 2];
-    let mut c = [0.0; 2];
-    let mut q = [0_u64; 2];
-    for i in 0..2 {
-        let shifted = x[i] * FRAC_2_PI + ROUNDER;
-        q[i] = shifted.to_bits();
-        let n = shifted - ROUNDER;
-        // n PIO2_1 and n PIO2_2 are exact (|n| < 2^17), x - n PIO2_1 is exact (Sterbenz).
-        let r = ((x[i] - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
-        let z = r * r;
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let ps = (S[0] + S[1] * z)
-            + z2 * (S[2] + S[3] * z)
-            + z4 * ((S[4] + S[5] * z) + z2 * (S[6] + S[7] * z));
-        let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
-        // Below 2^-27 the correction r^3/6 is under half an ulp of r: sin r = r, which also
-        // keeps the sign of a zero (the correction term would turn -0 into +0).
-        s[i] = if r.abs() < TINY { r } else { r + r * z * ps };
-        c[i] = (1.0 - 0.5 * z) + z2 * pc;
-    }
-    for i in 0..2 {
-        // The low bits of the shifted value are n mod 4 (two's complement, as 2^51 = 0 mod 4).
-        let (sin_r, cos_r) = if q[i] & 1 == 0 {
-            (s[i], c[i])
-        } else {
-            (c[i], s[i])
-        };
-        // sin(x) = sin r, cos r, -sin r, -cos r and cos(x) = cos r, -sin r, -cos r, sin r for
-        // n mod 4 = 0, 1, 2, 3: the sign of sin flips for n mod 4 in {2, 3}, of cos in {1, 2}.
-        let sin_sign = (q[i] & 2) << 62;
-        let cos_sign = (q[i].wrapping_add(1) & 2) << 62;
-        out[i] = (
-            f64::from_bits(sin_r.to_bits() ^ sin_sign),
-            f64::from_bits(cos_r.to_bits() ^ cos_sign),
-        );
-    }
-    out
+fn reduced(x: f64) -> (f64, f64) {
+    let shifted = x * FRAC_2_PI + ROUNDER;
+    let q = shifted.to_bits();
+    let n = shifted - ROUNDER;
+    // n PIO2_1 and n PIO2_2 are exact (|n| < 2^17), x - n PIO2_1 is exact (Sterbenz).
+    let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let z = r * r;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + S[1] * z)
+        + z2 * (S[2] + S[3] * z)
+        + z4 * ((S[4] + S[5] * z) + z2 * (S[6] + S[7] * z));
+    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
+    // Below 2^-27 the correction r^3/6 is under half an ulp of r: sin r = r, which also keeps
+    // the sign of a zero (the correction term would turn -0 into +0).
+    let s = if r.abs() < TINY { r } else { r + r * z * ps };
+    let c = (1.0 - 0.5 * z) + z2 * pc;
+    // The low bits of the shifted value are n mod 4 (two's complement, as 2^51 = 0 mod 4).
+    let (sin_r, cos_r) = if q & 1 == 0 { (s, c) } else { (c, s) };
+    // sin(x) = sin r, cos r, -sin r, -cos r and cos(x) = cos r, -sin r, -cos r, sin r for
+    // n mod 4 = 0, 1, 2, 3: the sign of sin flips for n mod 4 in {2, 3}, of cos in {1, 2}.
+    let sin_sign = (q & 2) << 62;
+    let cos_sign = (q.wrapping_add(1) & 2) << 62;
+    (
+        f64::from_bits(sin_r.to_bits() ^ sin_sign),
+        f64::from_bits(cos_r.to_bits() ^ cos_sign),
+    )
 }
