@@ -194,7 +194,8 @@ impl<const N: usize> Real for Dual<N> {
 
     #[inline(always)]
     fn tanh(self) -> Self {
-        let t = self.v.tanh();
+        // The f64 path's value, saturation shortcut included, so both give the same bits.
+        let t = <f64 as Real>::tanh(self.v);
         self.chain(t, 1.0 - t * t)
     }
 

@@ -96,10 +96,22 @@ fn row<const M: usize>(a: &[f64; N_STAGES]) -> [f64; M] {
 #[inline(always)]
 fn stage<const M: usize>(y: &[f64], h: f64, w: [f64; M], k: [&Vec<f64>; M], out: &mut [f64]) {
     let n = y.len();
-    let k: [&[f64]; M] = k.map(|kj| &kj[..n]);
+    let k = cut(k, n);
     for (i, (o, yi)) in out[..n].iter_mut().zip(y).enumerate() {
         *o = yi + h * sum_at(&w, &k, i);
     }
+}
+
+/// The vectors `k[j][..n]`, so that the loops over them know their common length.
+#[inline(always)]
+fn cut<const M: usize>(k: [&Vec<f64>; M], n: usize) -> [&[f64]; M] {
+    // A plain loop: `k.map(..)` is left as an out-of-line call (perf put it at 2 % of a Fig. 5
+    // run), as `dop853/step.rs` found for its stages.
+    let mut out: [&[f64]; M] = [&[]; M];
+    for j in 0..M {
+        out[j] = &k[j][..n];
+    }
+    out
 }
 
 /// `w_0 k_0[i] + w_1 k_1[i] + ...`, left to right.
@@ -152,17 +164,18 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &T
             [e[0], e[2], e[3], e[4], e[5], e[6]],
             [&k[0], &k[2], &k[3], &k[4], &k[5], &k[6]],
         );
-        let kk: [&[f64]; 6] = kk.map(|kj| &kj[..n]);
+        let kk = cut(kk, n);
         for (i, o) in err[..n].iter_mut().enumerate() {
             *o = sum_at(&w, &kk, i);
         }
     } else {
-        let kk: [&[f64]; N_STAGES] = std::array::from_fn(|j| &k[j][..n]);
+        let kk = cut(std::array::from_fn(|j| &k[j]), n);
         for (i, o) in err[..n].iter_mut().enumerate() {
             *o = sum_at(e, &kk, i);
         }
     }
-    let (y_new, rtol, atol) = (&y_new[..n], &tol.rtol[..n], &tol.atol[..n]);
+    let (y, y_new, err) = (&y[..n], &y_new[..n], &mut err[..n]);
+    let (rtol, atol) = (&tol.rtol[..n], &tol.atol[..n]);
     // A component that overflowed would pass the test (err_i / inf = 0): not finite.
     if y_new.iter().any(|v| v.is_infinite()) {
         return f64::INFINITY;
@@ -173,6 +186,6 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &T
         let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
         err[i] = h * err[i] / sk;
     }
-    let sum = err[..n].iter().fold(0.0, |acc, r| acc + r * r);
+    let sum = err.iter().fold(0.0, |acc, r| acc + r * r);
     (sum / n as f64).sqrt()
 }
