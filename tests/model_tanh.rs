@@ -1,16 +1,67 @@
-//! The saturation shortcut of `Real::tanh` for `f64` (`stickslip::model::real`): beyond
-//! `TANH_SATURATED` it answers `+-1` without calling the C library, which must be what the exact
-//! function rounds to and what the library returns, and below it the library's value is passed
-//! through unchanged.
+//! `Real::tanh` for `f64` (`stickslip::model::real` and the kernel of `stickslip::model::tanh`)
+//! against values from 60-digit arithmetic, and its saturation shortcut.
 //!
-//! The oracle for the saturated range is the identity `1 - tanh(x) = 2 / (e^(2x) + 1) < 2 e^(-2x)`:
-//! once that is below `2^-54`, half the spacing of the doubles just under 1, the correctly
-//! rounded `tanh(x)` is 1.
+//! `tests/data/tanh_reference.txt` was written by this script (mpmath 1.3), once; the values
+//! parse to the correctly rounded `f64`s of the true `tanh`:
+//!
+//! ```python
+//! import mpmath as mp, random
+//! mp.mp.dps = 60
+//! random.seed(20261218)
+//! xs = [random.choice([-1, 1]) * 10 ** random.uniform(-20, 1.3) for _ in range(400)]
+//! xs += [float((2 * j + 1) * mp.log(2) / 4) * (1 + d) for j in range(0, 58) for d in (-1e-15, 0.0, 1e-15)]
+//! xs += [0.5, 1.0, 2.0, 5.0, 10.0, 19.0, 19.99, 19.999999999999996, 1e-300, 5e-324]
+//! for x in xs:
+//!     print(repr(x), mp.nstr(mp.tanh(mp.mpf(x)), 40, min_fixed=-1, max_fixed=1))
+//! ```
+//!
+//! The odd multiples of `ln(2)/4` are where the kernel's reduction changes `k`. For the
+//! saturated range the oracle is the identity `1 - tanh(x) = 2 / (e^(2x) + 1) < 2 e^(-2x)`: once
+//! that is below `2^-54`, half the spacing of the doubles just under 1, the correctly rounded
+//! `tanh(x)` is 1.
 
 use stickslip::model::real::{Real, TANH_SATURATED};
 
+/// The bound of the kernel's doc, in units in the last place of the correctly rounded value.
+const MAX_ULPS: f64 = 3.0;
+
 fn model_tanh(x: f64) -> f64 {
     <f64 as Real>::tanh(x)
+}
+
+/// Distance in units in the last place of `expected` (1 ulp = the spacing of `f64`s there).
+fn ulps(got: f64, expected: f64) -> f64 {
+    if got == expected {
+        return 0.0;
+    }
+    let spacing = f64::from_bits(expected.abs().to_bits() + 1) - expected.abs();
+    (got - expected).abs() / spacing
+}
+
+#[test]
+fn matches_sixty_digit_values_within_three_ulp() {
+    let text = include_str!("data/tanh_reference.txt");
+    let mut worst = (0.0, 0.0);
+    let mut count = 0;
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|w| w.parse().unwrap())
+            .collect();
+        let (x, expected) = (v[0], v[1]);
+        let e = ulps(model_tanh(x), expected);
+        assert!(
+            e <= MAX_ULPS,
+            "tanh({x:e}) = {:e}, want {expected:e} ({e} ulp)",
+            model_tanh(x)
+        );
+        if e > worst.0 {
+            worst = (e, x);
+        }
+        count += 1;
+    }
+    assert!(count > 500, "reference table truncated: {count} lines");
+    eprintln!("worst {} ulp at x = {:e}", worst.0, worst.1);
 }
 
 #[test]
@@ -19,6 +70,10 @@ fn the_threshold_is_past_the_rounding_point_of_the_exact_function() {
     // factor 6 between the bound (8.5e-18) and 2^-54 (5.6e-17).
     let gap = 2.0 * (-2.0 * TANH_SATURATED).exp();
     assert!(gap < 2f64.powi(-54) / 4.0, "1 - tanh(threshold) <= {gap:e}");
+    // The kernel agrees just below the threshold, so the shortcut is no step in the function.
+    let below = f64::from_bits(TANH_SATURATED.to_bits() - 1);
+    assert_eq!(model_tanh(below), 1.0);
+    assert_eq!(model_tanh(-below), -1.0);
 }
 
 #[test]
@@ -38,20 +93,36 @@ fn saturated_arguments_give_one_as_the_library_does() {
 }
 
 #[test]
-fn below_the_threshold_the_library_value_is_returned() {
-    // Dense near the threshold, where a shortcut taken too early would show, and spread over
-    // the rest of the range, signed zeros included.
-    let mut xs: Vec<f64> = (0..4000)
-        .map(|i| TANH_SATURATED - 3.0 + 3.0 * i as f64 / 4000.0)
-        .collect();
-    xs.extend((0..400).map(|i| 10f64.powf(-20.0 + 21.3 * i as f64 / 400.0)));
-    xs.extend([0.0, f64::MIN_POSITIVE, 5e-324]);
-    xs.push(f64::from_bits(TANH_SATURATED.to_bits() - 1));
-    for x in xs {
-        for v in [x, -x] {
-            assert!(v.abs() < TANH_SATURATED);
-            assert_eq!(model_tanh(v).to_bits(), v.tanh().to_bits(), "tanh({v})");
-        }
+fn odd_with_signed_zeros_and_nan() {
+    let mut x = 1e-12;
+    while x < TANH_SATURATED {
+        assert_eq!(
+            model_tanh(-x).to_bits(),
+            (-model_tanh(x)).to_bits(),
+            "tanh(-{x})"
+        );
+        x *= 1.01;
     }
+    assert_eq!(model_tanh(0.0).to_bits(), 0.0f64.to_bits());
+    assert_eq!(model_tanh(-0.0).to_bits(), (-0.0f64).to_bits());
     assert!(model_tanh(f64::NAN).is_nan());
+}
+
+#[test]
+fn agrees_with_the_c_library_on_a_dense_grid() {
+    // A second, independent implementation over the whole unsaturated range: the two may each
+    // be an ulp or so off the true value, so they may differ by the sum of their bounds.
+    let mut worst: f64 = 0.0;
+    for i in 0..200_000 {
+        let x = TANH_SATURATED * i as f64 / 200_000.0;
+        let e = ulps(model_tanh(x), x.tanh());
+        assert!(
+            e <= MAX_ULPS + 1.0,
+            "tanh({x}): {} vs {} ({e} ulp)",
+            model_tanh(x),
+            x.tanh()
+        );
+        worst = worst.max(e);
+    }
+    eprintln!("worst {worst} ulp from the C library");
 }

@@ -45,6 +45,7 @@ pub mod state;
 pub mod stick_slip;
 pub mod switch_friction;
 pub mod switching;
+pub mod tanh;
 pub mod trig;
 
 pub use dual::Dual;

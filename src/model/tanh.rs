@@ -1,0 +1,86 @@
+//! `tanh` of the friction law's `v_rel / eps` (Eq. (3)), inline.
+//!
+//! In a stick phase `|v_rel| / eps` is of order one and the C library's `tanh` does the work
+//! of an `expm1`: about 20 ns per call, twice per evaluation of Eq. (1), and the call also makes
+//! the compiler spill every live floating-point register of the right-hand side around it
+//! (all of them are caller-saved). A stick-state evaluation took 85 ns against 55 ns in slip,
+//! where `tanh` has saturated (see `TANH_SATURATED` in `real.rs`). Inline, the two blocks'
+//! chains overlap with each other and with the rest of the right-hand side.
+//!
+//! Method: `tanh a = e / (e + 2)` with `e = expm1(2a)`, `a = |x|`, and the sign of `x` put back.
+//! `expm1(y)` by Cody-Waite reduction (Cody and Waite, "Software Manual for the Elementary
+//! Functions", 1980; Muller, "Elementary Functions", 3rd ed., Sec. 11.2): `y = k ln 2 + r`,
+//! `k` the nearest integer to `y / ln 2`, `|r| <= ln(2)/2`, `ln 2` split into a 32-bit head
+//! (so that `k` times it is exact) and the rounded rest; then `expm1(r)` by its Taylor
+//! polynomial to degree 13 (truncation below 1e-17 relative at `|r| = ln(2)/2`), in Estrin's
+//! scheme to shorten the dependency chain; then `expm1(y) = 2^k expm1(r) + (2^k - 1)`, where
+//! the product by `2^k` is exact and so is `2^k - 1` up to `k = 53` (beyond, `tanh` rounds to 1
+//! whatever the last bits of `e`), so that the small-argument form, free of cancellation, and
+//! the large-argument form are one formula. The
+//! quotient only loses what its two roundings lose: `d ln(e/(e+2)) / d ln e = 2/(e+2) <= 1`.
+//!
+//! Accuracy: within 3 ulp of the correctly rounded value, checked against values from
+//! 60-digit arithmetic by `tests/model_tanh.rs`. Only `+`, `-`, `*` and `/` are used (no fused
+//! multiply-add, as in `trig.rs`), so the results are the same bits on every target.
+
+/// `ln 2 = LN2_HI + LN2_LO`: its first 32 significant bits (the low 21 bits of the `f64` are
+/// zero, so `k LN2_HI` is exact for `|k| < 2^21`) and the rest rounded to `f64` (300-bit
+/// arithmetic).
+const LN2_HI: f64 = 0.693_147_180_369_123_8;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+/// `1 / ln 2`.
+const INV_LN2: f64 = std::f64::consts::LOG2_E;
+/// `1.5 * 2^52`: adding it rounds to the nearest integer (ties to even) and leaves that integer
+/// in the low bits of the mantissa, for `|v| < 2^51`.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+/// `1/n!` for `n = 2..=13`, the Taylor coefficients of `expm1 r = r + r^2 (C[0] + C[1] r + ...)`.
+const C: [f64; 12] = [
+    0.5,
+    0.166_666_666_666_666_66,
+    0.041_666_666_666_666_664,
+    0.008_333_333_333_333_333,
+    0.001_388_888_888_888_889,
+    0.000_198_412_698_412_698_4,
+    2.480_158_730_158_73e-5,
+    2.755_731_922_398_589_3e-6,
+    2.755_731_922_398_589e-7,
+    2.505_210_838_544_172e-8,
+    2.087_675_698_786_81e-9,
+    1.605_904_383_682_161_3e-10,
+];
+
+/// `tanh x` for `|x| < 354` (where `2^k` stays finite); the caller answers the saturated
+/// arguments (`+-1`). NaN gives NaN, and signed zeros keep their sign.
+#[inline(always)]
+pub fn tanh_below(x: f64) -> f64 {
+    let a = x.abs();
+    let y = a + a;
+    // k = round(y / ln 2); y >= 0 is far below 2^51.
+    let kf = (y * INV_LN2 + ROUNDER) - ROUNDER;
+    let r = (y - kf * LN2_HI) - kf * LN2_LO;
+    let em_r = expm1_reduced(r);
+    // 2^k from its exponent bits; k is a small non-negative integer here.
+    let scale = f64::from_bits(((kf as i64 + 1023) as u64) << 52);
+    let em = scale * em_r + (scale - 1.0);
+    (em / (em + 2.0)).copysign(x)
+}
+
+/// `expm1 r` for `|r| <= ln(2)/2`: `r + r^2 q(r)` with the degree-11 polynomial `q` in Estrin's
+/// scheme.
+#[inline(always)]
+fn expm1_reduced(r: f64) -> f64 {
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = C[0] + C[1] * r;
+    let p23 = C[2] + C[3] * r;
+    let p45 = C[4] + C[5] * r;
+    let p67 = C[6] + C[7] * r;
+    let p89 = C[8] + C[9] * r;
+    let p1011 = C[10] + C[11] * r;
+    let q03 = p01 + p23 * r2;
+    let q47 = p45 + p67 * r2;
+    let q811 = p89 + p1011 * r2;
+    let q = (q03 + q47 * r4) + q811 * r8;
+    r + r2 * q
+}
