@@ -1,9 +1,20 @@
 //! Integrator overhead in thread CPU time: `overhead = (run - rhs) / run`, with `run` one whole
 //! 20 s run from the zero state (output at every step, no events) and `rhs` the right-hand side
-//! evaluated back to back at the states that run visited. Best of `REPS` for each, so that
-//! what another process does to the caches and the clock counts as little as possible. The
-//! criterion figures and the three rhs estimates of `scene.rs` say the same on a quiet machine;
-//! this one stays readable on a loaded one. `cargo bench --bench cpu_overhead`.
+//! evaluated at the states that run visited, in the same order. Best of `REPS` for each, so that
+//! what another process does to the caches and the clock counts as little as possible.
+//! `cargo bench --bench cpu_overhead`.
+//!
+//! The evaluations are timed two ways:
+//! - **chained** (the `ns/rhs` and `ovhd` columns): each evaluation's argument waits for the
+//!   previous evaluation's result, through an OR of the result's bits (masked to zero) into
+//!   every component of the next argument. In a run every stage's argument is built from the
+//!   previous stage's derivative, so no evaluation can start before the one before it is done:
+//!   this is what the evaluations cost inside the run. The chaining itself (building the next
+//!   argument from the result, as the stage sums do in a run) is timed with a copy in place of
+//!   the evaluation (`chain` column) and subtracted: it is the integrator's share.
+//! - **independent** (`free` columns): back to back at the recorded states, where the
+//!   out-of-order core overlaps consecutive evaluations. That is cheaper than a run can ever
+//!   evaluate, so its overhead figure is an upper bound.
 
 #[allow(dead_code)] // the shared module serves several benches; this one uses part of it
 mod common;
@@ -33,6 +44,19 @@ fn best(reps: usize, mut f: impl FnMut()) -> f64 {
             cpu() - t0
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// `eval` at each state in turn, each argument made to wait for the previous result: its bits,
+/// ORed together and masked with a zero the compiler cannot see, are ORed into every component.
+fn chained(states: &[[f64; N_STATES]], mut eval: impl FnMut(&[f64], &mut [f64])) {
+    let zero = black_box(0u64);
+    let (mut carry, mut d) = (0u64, [0.0; N_STATES]);
+    for y in black_box(states) {
+        let arg: [f64; N_STATES] = std::array::from_fn(|j| f64::from_bits(y[j].to_bits() | carry));
+        eval(&arg, &mut d);
+        carry = d.iter().fold(0u64, |acc, v| acc | v.to_bits()) & zero;
+    }
+    black_box(&d);
 }
 
 fn main() {
@@ -71,10 +95,20 @@ fn main() {
         ),
         ("fig11 dopri5 1e-6", fig11_params(), Method::Dopri5, 1e-6, 5),
     ];
-    println!("thread CPU time, best of the repetitions; rhs at the run's own states");
+    println!("thread CPU time, best of the repetitions; rhs at the run's own states, chained");
+    println!("(each waits for the one before, as in a run) and free (back to back)");
     println!(
-        "{:<22} {:>7} {:>6} {:>10} {:>9} {:>8} {:>9}",
-        "case", "n_rhs", "steps", "run [ms]", "ns/rhs", "ovhd", "ns/step"
+        "{:<22} {:>7} {:>6} {:>9} {:>7} {:>7} {:>8} {:>6} {:>7} {:>7}",
+        "case",
+        "n_rhs",
+        "steps",
+        "run [ms]",
+        "ns/rhs",
+        "ovhd",
+        "ns/step",
+        "chain",
+        "free ns",
+        "free ov"
     );
     for (name, params, method, rtol, reps) in cases {
         let sys = StickSlip::new(params).expect("valid parameters");
@@ -91,16 +125,22 @@ fn main() {
                 black_box(&d);
             }
         });
+        let t_chained = best(reps, || chained(&states, |y, d| sys.rhs(0.0, y, d)));
+        let t_chain = best(reps, || chained(&states, |y, d| d.copy_from_slice(y)));
         let n = states.len() as f64;
+        let t_eval = t_chained - t_chain;
         println!(
-            "{:<22} {:>7} {:>6} {:>10.3} {:>9.1} {:>7.1}% {:>9.0}",
+            "{:<22} {:>7} {:>6} {:>9.3} {:>7.1} {:>6.1}% {:>8.0} {:>6.1} {:>7.1} {:>6.1}%",
             name,
             sol.stats.n_rhs,
             sol.stats.n_steps,
             t_run * 1e3,
+            t_eval / n * 1e9,
+            (t_run - t_eval) / t_run * 100.0,
+            (t_run - t_eval) / sol.stats.n_steps as f64 * 1e9,
+            t_chain / n * 1e9,
             t_rhs / n * 1e9,
             (t_run - t_rhs) / t_run * 100.0,
-            (t_run - t_rhs) / sol.stats.n_steps as f64 * 1e9,
         );
     }
 }
