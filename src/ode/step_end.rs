@@ -78,6 +78,11 @@ impl<S: System + ?Sized> Run<'_, S> {
         if self.sw_prev.is_empty() {
             return None;
         }
+        // Cleared by the Hermite screen from the step's two ends (where the method has the end
+        // derivative): nothing to land on, and no interpolant to sample.
+        if self.screen_switches(m, h, self.t + h).0 {
+            return None;
+        }
         m.build_segment(self.t, &self.y, h, false);
         let found = self.sw_scan.scan(
             &Switches(self.sys),

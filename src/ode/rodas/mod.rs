@@ -50,6 +50,12 @@ pub(crate) struct Rodas {
     /// Whether `seg` is the interpolant of the last attempt: the driver asks for it twice per
     /// step (for the landing test, then for the step's end), and it is built once.
     seg_valid: bool,
+    /// `f(t + h, y_new)` of the last attempt, evaluated when the attempt passed its error test
+    /// and the system has switching surfaces: the next step's `f0` if the step is taken, and meanwhile the end derivative with which
+    /// the driver screens the step for switching-surface crossings from its two ends.
+    f_new: Vec<f64>,
+    /// Whether `f_new` belongs to the last attempt.
+    f_new_valid: bool,
 }
 
 impl Stepper for Rodas {
@@ -70,6 +76,8 @@ impl Stepper for Rodas {
             f0_valid: false,
             jac_valid: false,
             seg_valid: false,
+            f_new: vec![0.0; n],
+            f_new_valid: false,
         }
     }
 
@@ -116,6 +124,16 @@ impl Stepper for Rodas {
         stats.n_lu += 1;
         let (err, n_rhs) = rodas_step(sys, &RODAS, t, y, h, w, tol);
         stats.n_rhs += n_rhs;
+        // For a system with switching surfaces, evaluated now rather than at the start of the
+        // next step (the same count when the step is taken; one more than rodas.f at the end
+        // of the run): the driver's Hermite screen then clears most steps from their ends,
+        // where it would otherwise sample the switching functions on the interpolant, twice
+        // per step (the landing test and the step's end). Fig. 11, rtol 1e-7: 9 % faster.
+        self.f_new_valid = err <= 1.0 && sys.n_switches() > 0;
+        if self.f_new_valid {
+            sys.rhs(t + h, &w.y_new, &mut self.f_new);
+            stats.n_rhs += 1;
+        }
         err
     }
 
@@ -137,6 +155,11 @@ impl Stepper for Rodas {
         &self.work.y_new
     }
 
+    #[inline]
+    fn f_new(&self) -> Option<&[f64]> {
+        self.f_new_valid.then_some(&self.f_new[..])
+    }
+
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, _accepted: bool) {
         // The segment depends on the attempt only (`y` is the attempt's start): a second request
         // for the same attempt finds it built.
@@ -155,8 +178,13 @@ impl Stepper for Rodas {
 
     #[inline]
     fn advance(&mut self) {
-        // No FSAL stage: the next step evaluates f and J at its start.
-        self.f0_valid = false;
+        // The accepted attempt's f(t + h, y_new) is the next step's f0; J is evaluated at the
+        // next step's start.
+        self.f0_valid = self.f_new_valid;
+        if self.f_new_valid {
+            std::mem::swap(&mut self.work.f0, &mut self.f_new);
+        }
+        self.f_new_valid = false;
         self.jac_valid = false;
         self.seg_valid = false;
     }
@@ -165,5 +193,6 @@ impl Stepper for Rodas {
     fn restart(&mut self) {
         self.jac_valid = false;
         self.seg_valid = false;
+        self.f_new_valid = false;
     }
 }
