@@ -76,10 +76,10 @@ pub(crate) trait Stepper {
     fn y_new(&self) -> &[f64];
 
     /// `f(t + h, y_new)` of the last attempt, where the method has it before the next step:
-    /// the FSAL stage of DOPRI5 and DOP853 (after [`Stepper::accept`] for DOP853), and, on a system with
-    /// switching surfaces, RODAS's evaluation after an attempt that passed its error test (its
-    /// next `f0`); `None` otherwise.
-    /// Lets the driver screen the step for switching-surface crossings from its two ends.
+    /// the FSAL stage of DOPRI5 and DOP853 (after [`Stepper::accept`] for DOP853) and, on a
+    /// system with switching surfaces, RODAS's evaluation after an attempt that passed its error
+    /// test (its next `f0`); `None` otherwise. Lets the driver screen the step for
+    /// switching-surface crossings from its two ends.
     fn f_new(&self) -> Option<&[f64]> {
         None
     }

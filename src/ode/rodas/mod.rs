@@ -47,12 +47,13 @@ pub(crate) struct Rodas {
     f0_valid: bool,
     /// Whether `work.jac` and `work.fx` belong to the current point.
     jac_valid: bool,
-    /// Whether `seg` is the interpolant of the last attempt: the driver asks for it twice per
+    /// Whether `seg` is the interpolant of the last attempt: the driver may ask for it twice per
     /// step (for the landing test, then for the step's end), and it is built once.
     seg_valid: bool,
     /// `f(t + h, y_new)` of the last attempt, evaluated when the attempt passed its error test
-    /// and the system has switching surfaces: the next step's `f0` if the step is taken, and meanwhile the end derivative with which
-    /// the driver screens the step for switching-surface crossings from its two ends.
+    /// and the system has switching surfaces: the next step's `f0` if the step is taken, and
+    /// meanwhile the end derivative with which the driver screens the step for
+    /// switching-surface crossings from its two ends.
     f_new: Vec<f64>,
     /// Whether `f_new` belongs to the last attempt.
     f_new_valid: bool,
