@@ -4,10 +4,10 @@
 //!
 //! `bare` is the yardstick: the same eight accelerations written as one straight-line function
 //! with the minimum of operations (2 sin, 2 cos, 2 sqrt, 2 tanh, no intermediate struct, shared
-//! reciprocals) and the same `&Params` input. It takes its sines and cosines from the model's
-//! own inline kernel (`stickslip::model::trig`), so that the ratio prices the abstraction, not
-//! the elementary functions (with glibc's `sin_cos` per angle, `bare` was slower than the model:
-//! 0.73-0.82 on 2026-12-18). `rhs / bare` is the price of the abstraction
+//! reciprocals) and the same `&Params` input. It takes its sines, cosines and `tanh` from the
+//! model's own inline kernels (`stickslip::model::trig`, `Real::tanh`), so that the ratio prices
+//! the abstraction, not the elementary functions (with glibc's `sin_cos` per angle, `bare` was
+//! slower than the model: 0.73-0.82 on 2026-12-18). `rhs / bare` is the price of the abstraction
 //! (`Forces` struct, helper functions, slices); the target is at most 1.5.
 //!
 //! Run: `cargo bench --bench rhs`. Every input goes through `black_box`, so nothing is folded at
@@ -17,6 +17,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion, Throughput};
+use stickslip::model::real::Real;
 use stickslip::model::{normal_forces, rhs, trig, Forces, Observable, Params, StickSlip, N_STATES};
 use stickslip::ode::System;
 
@@ -67,8 +68,8 @@ fn bare(p: &Params, y: &[f64; N_STATES], d: &mut [f64; N_STATES]) {
     let n2 = p.M2 * p.g + p2y + t2 * c2;
     let vr1 = p.v_dr - v1;
     let vr2 = p.v_dr - v2;
-    let fr1 = (vr1 / p.eps).tanh() * p.mu1_st * n1 / (1.0 + p.delta1 * vr1.abs());
-    let fr2 = (vr2 / p.eps).tanh() * p.mu2_st * n2 / (1.0 + p.delta2 * vr2.abs());
+    let fr1 = Real::tanh(vr1 / p.eps) * p.mu1_st * n1 / (1.0 + p.delta1 * vr1.abs());
+    let fr2 = Real::tanh(vr2 / p.eps) * p.mu2_st * n2 / (1.0 + p.delta2 * vr2.abs());
     let fr1 = if n1 > 0.0 { fr1 } else { 0.0 };
     let fr2 = if n2 > 0.0 { fr2 } else { 0.0 };
     // Accelerations.

@@ -420,6 +420,95 @@ def _entries(
     return entries
 
 
+def _measure_case(
+    case: Case,
+    entries: Sequence[Any],
+    refs: dict[str, Any],
+    rtols: Sequence[float],
+    quick: bool,
+    cap: float,
+    bar: Any,
+    say: Callable[[str], None],
+) -> list[Row]:
+    """The rows of one case, entry by entry and tolerance by tolerance.
+
+    At each tolerance every entry first makes its untimed, counting run; then the timed runs
+    of all entries are interleaved, one of each in turn, until each has its number. The
+    machine's speed drifts in steps (up to 1.6x for seconds to minutes, on both cores alike), and
+    timing one entry after another put whole entries into a slow phase: in one run the peers'
+    numbalsoda dop853 measured 1.7x slower than 20 min later, alone, which made our ratio
+    against it look like 2.5x instead of 1.4x. Interleaved, a phase slows every entry of the
+    tolerance alike.
+    """
+    rows = {
+        (i, j): Row(case.name, e.name, e.family, e.rhs, rtol, ATOL_FACTOR * rtol)
+        for i, e in enumerate(entries)
+        for j, rtol in enumerate(rtols)
+    }
+    for entry in entries:
+        with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # peers' own warnings (e.g. jax's) are noise here
+            entry.prepare()
+    stop: dict[int, str] = {}
+    for j, rtol in enumerate(rtols):
+        atol = ATOL_FACTOR * rtol
+        runs: dict[int, tuple[Any, int]] = {}
+        for i, entry in enumerate(entries):
+            row = rows[(i, j)]
+            bar.set_postfix_str(f"{case.name} {entry.name} {rtol:.0e}")
+            if i in stop:
+                row.status = stop[i]
+                bar.update(1)
+                continue
+            try:
+                with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    start = time.perf_counter()
+                    run = entry.measure(rtol, atol)
+                    first = time.perf_counter() - start
+            except Exception as exc:  # a peer's failure is a result, not a crash
+                row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
+                stop[i] = f"skipped: failed at rtol {rtol:g}"
+                bar.update(1)
+                say(f"{case.name} {entry.name} rtol {rtol:g}: {row.status}")
+                continue
+            runs[i] = (run, _reps(first, quick, entry.family))
+        for rep in range(max((reps for _, reps in runs.values()), default=0)):
+            for i, (_, reps) in list(runs.items()):
+                if rep >= reps:
+                    continue
+                entry, row = entries[i], rows[(i, j)]
+                try:
+                    with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        row.times.extend(_time(partial(entry.solve, rtol, atol), 1))
+                except Exception as exc:  # failed on a repetition after a good first run
+                    row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
+                    row.times.clear()
+                    stop[i] = f"skipped: failed at rtol {rtol:g}"
+                    del runs[i]
+                    bar.update(1)
+                    say(f"{case.name} {entry.name} rtol {rtol:g}: {row.status}")
+        for i, (run, _) in runs.items():
+            entry, row = entries[i], rows[(i, j)]
+            row.nfev, row.steps, row.nfev_note = run.nfev, run.steps, run.nfev_note
+            row.error = position_error(run.y, refs["tanh"]["y"])
+            if case.sticks:
+                row.error_limit = position_error(run.y, refs["switch"]["y"])
+            median = row.median or 0.0
+            say(
+                f"{case.name} {entry.name} rtol {rtol:g}: {median * 1e3:.3f} ms "
+                f"(median of {len(row.times)}), nfev {row.nfev}, steps {row.steps}, "
+                f"error {row.error:.2e}"
+                + (f", vs limit {row.error_limit:.2e}" if row.error_limit is not None else "")
+                + (" (switch)" if entry.name.endswith("switch") else "")
+            )
+            if median > cap:
+                stop[i] = f"skipped: rtol {rtol:g} took {median:.1f} s > {cap:g} s"
+            bar.update(1)
+    return [rows[(i, j)] for i in range(len(entries)) for j in range(len(rtols))]
+
+
 def run_benchmark(
     cases: Sequence[str] = ("fig5", "fig11"),
     *,
@@ -487,54 +576,11 @@ def run_benchmark(
 
     bar = _progress(len(plan) * len(rtols), progress)
     try:
-        for case, entry in plan:
-            refs = references[case.name]
-            quiet = _quiet_stdout(entry.family == "numbalsoda")
-            quiet.__enter__()
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # peers' own warnings (e.g. jax's) are noise here
-                entry.prepare()
-            stop: str | None = None
-            for rtol in rtols:
-                atol = ATOL_FACTOR * rtol
-                row = Row(case.name, entry.name, entry.family, entry.rhs, rtol, atol)
-                rows.append(row)
-                bar.set_postfix_str(f"{case.name} {entry.name} {rtol:.0e}")
-                if stop is not None:
-                    row.status = stop
-                    bar.update(1)
-                    continue
-                try:
-                    with warnings.catch_warnings():
-                        warnings.simplefilter("ignore")
-                        start = time.perf_counter()
-                        run = entry.measure(rtol, atol)
-                        first = time.perf_counter() - start
-                        reps = _reps(first, quick, entry.family)
-                        row.times = _time(partial(entry.solve, rtol, atol), reps)
-                except Exception as exc:  # a peer's failure is a result, not a crash
-                    row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
-                    stop = f"skipped: failed at rtol {rtol:g}"
-                    bar.update(1)
-                    say(f"{case.name} {entry.name} rtol {rtol:g}: {row.status}")
-                    continue
-                row.nfev, row.steps, row.nfev_note = run.nfev, run.steps, run.nfev_note
-                is_switch = entry.name.endswith("switch")
-                row.error = position_error(run.y, refs["tanh"]["y"])
-                if case.sticks:
-                    row.error_limit = position_error(run.y, refs["switch"]["y"])
-                median = row.median or 0.0
-                say(
-                    f"{case.name} {entry.name} rtol {rtol:g}: {median * 1e3:.3f} ms "
-                    f"(median of {len(row.times)}), nfev {row.nfev}, steps {row.steps}, "
-                    f"error {row.error:.2e}"
-                    + (f", vs limit {row.error_limit:.2e}" if row.error_limit is not None else "")
-                    + (" (switch)" if is_switch else "")
-                )
-                if median > cap:
-                    stop = f"skipped: rtol {rtol:g} took {median:.1f} s > {cap:g} s"
-                bar.update(1)
-            quiet.__exit__(None, None, None)
+        for name in cases:
+            entries = [entry for case, entry in plan if case.name == name]
+            rows.extend(
+                _measure_case(CASES[name], entries, references[name], rtols, quick, cap, bar, say)
+            )
     finally:
         bar.close()
     load["end"] = os.getloadavg()[0]
