@@ -17,7 +17,9 @@ What is measured
 * Wall time of the call as users make it (default output: every step, no ``t_eval``, no dense
   output), ``time.perf_counter``; median of ``--reps-ours`` repetitions for ``simulate``
   (default 31, 5 with ``--quick``) and of ``--reps-scipy`` for each ``solve_ivp`` method
-  (default 5, 3 with ``--quick``), after one untimed run of each.
+  (default 5, 3 with ``--quick``), after one untimed run of each. The repetitions of all
+  solvers at one tolerance are interleaved (each round runs every solver its share), so that
+  the machine's slow phases fall on all of them alike.
 * Right-hand-side evaluations (``nfev``) and accepted steps of the timed run.
 * Error: a separate run with identical settings plus ``dense_output=True``, evaluated at 201
   uniform times in [0, 20] by each solver's own interpolant (the step sequence is the one of the
@@ -166,23 +168,35 @@ def max_pos_error(y: np.ndarray, ref: np.ndarray) -> float:
     return float(np.max(np.abs(y[:N_POS] - ref[:N_POS])))
 
 
-def timed(fn: Callable[[], object], reps: int) -> tuple[list[float], object]:
-    out = fn()  # untimed warm-up
-    times = []
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return times, out
+def interleaved(calls: dict[str, tuple[Callable[[], object], int]]) -> dict[str, list[float]]:
+    """Times each call its number of times (after one untimed warm-up each), the repetitions
+    of all calls spread over the same rounds: in each round every call runs its share.
+
+    The machine's speed drifts in steps (up to 1.6x for seconds to minutes); timed one solver
+    after another, a slow phase could fall on one of them and not on the other. Spread over
+    the same rounds, a phase slows every solver alike, and their ratio is the one of the code.
+    """
+    for fn, _ in calls.values():
+        fn()
+    rounds = min(reps for _, reps in calls.values())
+    times: dict[str, list[float]] = {k: [] for k in calls}
+    for r in range(rounds):
+        for key, (fn, reps) in calls.items():
+            for _ in range(reps // rounds + (1 if r < reps % rounds else 0)):
+                t0 = time.perf_counter()
+                fn()
+                times[key].append(time.perf_counter() - t0)
+    return times
 
 
-def run_ours(params, rtol, atol, t_eval, reps, ref) -> Row:
+def ours_call(params, rtol, atol) -> Callable[[], object]:
     y0 = stickslip.zero_state()
+    return lambda: stickslip.simulate(params, T_SPAN, y0, rtol=rtol, atol=atol)
 
-    def call():
-        return stickslip.simulate(params, T_SPAN, y0, rtol=rtol, atol=atol)
 
-    times, sol = timed(call, reps)
+def ours_row(params, rtol, atol, t_eval, times, ref) -> Row:
+    y0 = stickslip.zero_state()
+    sol = stickslip.simulate(params, T_SPAN, y0, rtol=rtol, atol=atol)
     ev = stickslip.simulate(params, T_SPAN, y0, rtol=rtol, atol=atol, dense_output=True)
     same = ev.nfev == sol.nfev and ev.stats.n_steps == sol.stats.n_steps
     assert sol.success and ev.success and same, "dense output changed the steps"
@@ -197,13 +211,14 @@ def run_ours(params, rtol, atol, t_eval, reps, ref) -> Row:
     )
 
 
-def run_scipy(label, fun, method, rtol, atol, t_eval, reps, ref) -> Row:
+def scipy_call(fun, method, rtol, atol) -> Callable[[], object]:
     y0 = stickslip.zero_state()
+    return lambda: solve_ivp(fun, T_SPAN, y0, method=method, rtol=rtol, atol=atol)
 
-    def call():
-        return solve_ivp(fun, T_SPAN, y0, method=method, rtol=rtol, atol=atol)
 
-    times, sol = timed(call, reps)
+def scipy_row(label, fun, method, rtol, atol, t_eval, times, ref) -> Row:
+    y0 = stickslip.zero_state()
+    sol = solve_ivp(fun, T_SPAN, y0, method=method, rtol=rtol, atol=atol)
     ev = solve_ivp(fun, T_SPAN, y0, method=method, rtol=rtol, atol=atol, dense_output=True)
     assert sol.success and ev.success, f"{label} failed: {sol.message}"
     # solve_ivp has no step counter; the default output holds t0 and every accepted step.
@@ -402,24 +417,16 @@ def main(argv: list[str] | None = None) -> int:
     for rtol in rtols:
         atol = rtol * 1e-3
         print(f"\nrtol {rtol:g}, atol {atol:g} ...", flush=True)
-        results.append(run_ours(params, rtol, atol, t_eval, reps_ours, ref.y))
-        for method in ("RK45", "DOP853", "LSODA"):
-            results.append(
-                run_scipy(f"solve_ivp {method}", fun, method, rtol, atol, t_eval, reps_scipy, ref.y)
-            )
+        peers = [(f"solve_ivp {m}", fun, m) for m in ("RK45", "DOP853", "LSODA")]
         if np_fun is not None:
-            results.append(
-                run_scipy(
-                    "solve_ivp RK45 (NumPy rhs)",
-                    np_fun,
-                    "RK45",
-                    rtol,
-                    atol,
-                    t_eval,
-                    reps_scipy,
-                    ref.y,
-                )
-            )
+            peers.append(("solve_ivp RK45 (NumPy rhs)", np_fun, "RK45"))
+        solvers = {"ours": (ours_call(params, rtol, atol), reps_ours)}
+        for label, f, method in peers:
+            solvers[label] = (scipy_call(f, method, rtol, atol), reps_scipy)
+        times = interleaved(solvers)
+        results.append(ours_row(params, rtol, atol, t_eval, times["ours"], ref.y))
+        for label, f, method in peers:
+            results.append(scipy_row(label, f, method, rtol, atol, t_eval, times[label], ref.y))
     load_end = os.getloadavg()
 
     ours = {r.rtol: r for r in results if r.solver == "stickslip.simulate"}
