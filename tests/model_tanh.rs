@@ -20,7 +20,8 @@
 //! that is below `2^-54`, half the spacing of the doubles just under 1, the correctly rounded
 //! `tanh(x)` is 1.
 
-use stickslip::model::real::{Real, TANH_SATURATED};
+use stickslip::model::real::Real;
+use stickslip::model::tanh::TANH_SATURATED;
 
 /// The bound of the kernel's doc, in units in the last place of the correctly rounded value.
 const MAX_ULPS: f64 = 3.0;

@@ -12,7 +12,7 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::real::Real;
-use super::trig;
+use super::{tanh, trig};
 
 /// A number `v + d . e` with `N` infinitesimal directions `e`: `v` is the value, `d[j]` the
 /// derivative with respect to the `j`-th seed.
@@ -195,7 +195,7 @@ impl<const N: usize> Real for Dual<N> {
     #[inline(always)]
     fn tanh(self) -> Self {
         // The f64 path's value, saturation shortcut included, so both give the same bits.
-        let t = <f64 as Real>::tanh(self.v);
+        let t = tanh::tanh(self.v);
         self.chain(t, 1.0 - t * t)
     }
 

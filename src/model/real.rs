@@ -20,12 +20,6 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::{tanh, trig};
 
-/// The argument beyond which `tanh` rounds to `+-1` in `f64`: `1 - tanh(x) = 2 / (e^(2x) + 1)`
-/// is below half the spacing of the doubles under 1 (`2^-54`) from `x = 19.07` on; at 20 it is
-/// `8.5e-18`, a margin that keeps the rounding of the kernel below it (`tanh.rs`) out of the
-/// decision.
-pub const TANH_SATURATED: f64 = 20.0;
-
 /// A real scalar for the model equations: `f64`, or a number carrying derivatives with it.
 ///
 /// Arithmetic between two `Real`s and with a plain `f64` (a parameter) on the right are both
@@ -103,17 +97,10 @@ impl Real for f64 {
         trig::sin_cos2(a, b)
     }
 
-    /// Beyond [`TANH_SATURATED`] the correctly rounded `tanh` is `+-1` exactly, which is the
-    /// answer in slip, where `|v_rel| / eps` is in the thousands; below it the inline kernel of
-    /// `tanh.rs` (a C library call would make the compiler spill every live floating-point
-    /// register of the right-hand side around it).
+    /// The inline kernel of `tanh.rs`, not the C library's (see there).
     #[inline(always)]
     fn tanh(self) -> Self {
-        if self.abs() >= TANH_SATURATED {
-            1.0f64.copysign(self)
-        } else {
-            tanh::tanh_below(self)
-        }
+        tanh::tanh(self)
     }
 
     #[inline(always)]

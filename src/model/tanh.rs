@@ -4,7 +4,8 @@
 //! of an `expm1`: about 20 ns per call, twice per evaluation of Eq. (1), and the call also makes
 //! the compiler spill every live floating-point register of the right-hand side around it
 //! (all of them are caller-saved). A stick-state evaluation took 85 ns against 55 ns in slip,
-//! where `tanh` has saturated (see `TANH_SATURATED` in `real.rs`). Inline, the two blocks'
+//! where `tanh` has saturated (beyond [`TANH_SATURATED`] it is `+-1`, answered without any
+//! arithmetic: in slip `|v_rel| / eps` is in the thousands). Inline, the two blocks'
 //! chains overlap with each other and with the rest of the right-hand side.
 //!
 //! Method: `tanh a = e / (e + 2)` with `e = expm1(2a)`, `a = |x|`, and the sign of `x` put back.
@@ -16,8 +17,7 @@
 //! scheme to shorten the dependency chain; then `expm1(y) = 2^k expm1(r) + (2^k - 1)`, where
 //! the product by `2^k` is exact and so is `2^k - 1` up to `k = 53` (beyond, `tanh` rounds to 1
 //! whatever the last bits of `e`), so that the small-argument form, free of cancellation, and
-//! the large-argument form are one formula. The
-//! quotient only loses what its two roundings lose: `d ln(e/(e+2)) / d ln e = 2/(e+2) <= 1`.
+//! the large-argument form are one formula. The quotient only loses what its two roundings lose: `d ln(e/(e+2)) / d ln e = 2/(e+2) <= 1`.
 //!
 //! Accuracy: within 3 ulp of the correctly rounded value, checked against values from
 //! 60-digit arithmetic by `tests/model_tanh.rs`. Only `+`, `-`, `*` and `/` are used (no fused
@@ -48,6 +48,24 @@ const C: [f64; 12] = [
     2.087_675_698_786_81e-9,
     1.605_904_383_682_161_3e-10,
 ];
+
+/// The argument beyond which `tanh` rounds to `+-1` in `f64`: `1 - tanh(x) = 2 / (e^(2x) + 1)`
+/// is below half the spacing of the doubles under 1 (`2^-54`) from `x = 19.07` on; at 20 it is
+/// `8.5e-18`, a margin that keeps the rounding of the kernel below it
+/// ([`tanh_below`]) out of the decision.
+pub const TANH_SATURATED: f64 = 20.0;
+
+/// `tanh x`: `+-1` beyond [`TANH_SATURATED`], [`tanh_below`] below it. Every `f64` path of the
+/// model (right-hand sides, observables, the value part of the dual numbers) takes it, so they
+/// agree to the bit.
+#[inline(always)]
+pub fn tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATED {
+        1.0f64.copysign(x)
+    } else {
+        tanh_below(x)
+    }
+}
 
 /// `tanh x` for `|x| < 354` (where `2^k` stays finite); the caller answers the saturated
 /// arguments (`+-1`). NaN gives NaN, and signed zeros keep their sign.
