@@ -76,28 +76,46 @@ def timed(fn, repeat: int = 3, key: str | None = None) -> float:
 
 def ensemble(t_end: float) -> dict[str, float]:
     """The 64-member ``kappa`` ensemble of issue 5 with each of our explicit methods, and the
-    issue's reference (numbalsoda's dop853 in a numba ``prange`` loop) when it is installed."""
+    issue's reference (numbalsoda's dop853 in a numba ``prange`` loop) when it is installed.
+
+    DOP853 runs twice: with the package's step control (``beta = 0.08``) and with
+    ``dop853.f``'s (``beta = 0``), which makes the same steps as numbalsoda's dop853, so that
+    the comparison with it is at equal work per step and equal error as well as equal tolerance.
+    """
     grid = {"kappa": KAPPAS}
     row: dict[str, float] = {"t_end": t_end}
     finals = {}
-    for method in ("dopri5", "dop853"):
-        key = f"ensemble_{method}"
+    for label, method, beta in (
+        ("dopri5", "dopri5", None),
+        ("dop853", "dop853", None),
+        ("dop853_beta0", "dop853", 0.0),
+    ):
+        key = f"ensemble_{label}"
 
-        def run(method: str = method) -> None:
-            finals[method] = sweep(
-                FIG5, grid, (0.0, t_end), rtol=1e-6, method=method, progress=False, chunk_size=64
+        def run(label: str = label, method: str = method, beta: float | None = beta) -> None:
+            finals[label] = sweep(
+                FIG5,
+                grid,
+                (0.0, t_end),
+                rtol=1e-6,
+                method=method,
+                beta=beta,
+                progress=False,
+                chunk_size=64,
             ).final_state.values
 
         seconds = timed(run, key=key)
-        suffix = "" if method == "dopri5" else f"_{method}"
+        suffix = "" if label == "dopri5" else f"_{label}"
         row[f"ms_per_trajectory{suffix}"] = 1e3 * seconds / 64
         row[f"cpu_ms_per_trajectory{suffix}"] = 1e3 * CPU[key] / 64
     if peer_ensemble.missing() is None:
         peer = peer_child_result(t_end)
         row["numbalsoda_ms_per_trajectory"] = 1e3 * peer["seconds"] / 64
-        # Same method, same tolerances: the final states must agree (a check on the port and
-        # on our DOP853, not a timing).
-        row["numbalsoda_max_diff"] = float(np.abs(np.array(peer["final"]) - finals["dop853"]).max())
+        # Same method, same step control, same tolerances: the final states must agree (a check
+        # on the port and on our DOP853, not a timing).
+        row["numbalsoda_max_diff"] = float(
+            np.abs(np.array(peer["final"]) - finals["dop853_beta0"]).max()
+        )
     return row
 
 
@@ -286,7 +304,7 @@ def markdown_ensemble(r: dict) -> list[str]:
     for e in r["ensemble"]:
         peer = (
             f"; numbalsoda dop853 in a numba prange loop {e['numbalsoda_ms_per_trajectory']:.2f} "
-            f"ms (final states within {e['numbalsoda_max_diff']:.0e} of our DOP853)"
+            f"ms (final states within {e['numbalsoda_max_diff']:.0e} of our DOP853 with beta 0)"
             if "numbalsoda_ms_per_trajectory" in e
             else ""
         )
@@ -295,7 +313,8 @@ def markdown_ensemble(r: dict) -> list[str]:
             f"{spans.get(e['t_end'], '')} | DOPRI5 {e['ms_per_trajectory']:.2f} ms per "
             f"trajectory wall on 2 threads ({e['cpu_ms_per_trajectory']:.2f} ms CPU), DOP853 "
             f"{e['ms_per_trajectory_dop853']:.2f} ms ({e['cpu_ms_per_trajectory_dop853']:.2f} "
-            f"ms CPU){peer} |"
+            f"ms CPU), DOP853 with dop853.f's beta 0 {e['ms_per_trajectory_dop853_beta0']:.2f} ms "
+            f"({e['cpu_ms_per_trajectory_dop853_beta0']:.2f} ms CPU){peer} |"
         )
     return rows
 

@@ -16,6 +16,33 @@ use crate::ode::{
 /// reference code's step control for it): DOPRI5, DOP853, RODAS, or `Auto`.
 pub use crate::ode::Method;
 
+/// DOP853's PI exponent `beta` for runs of the paper's model ([`model_options`]).
+///
+/// `dop853.f` defaults to `beta = 0` (pure integral control) and allows up to `0.1` for a more
+/// stable step control (its header, `WORK(5)`; HNW II, Section IV.2). On this model `beta = 0`
+/// rejects about one step in five, the step ratio oscillating; with `0.08` nearly no step is
+/// rejected, and at equal error the runs need fewer evaluations: 9-19 % on the Fig. 5 case (error
+/// 1e-5 to 1e-13), 4-13 % on the Fig. 11 case at error 1e-9 to 1e-12 (below that its steps are
+/// stability-bound either way), 5-17 % on the Fig. 6, Fig. 9 and `kappa = 0.3` cases at most
+/// levels (a few levels 2-5 % worse). Measured with the dense tolerance scan of `benches/README.md`.
+/// It is not `ode`'s default because it is not better everywhere: on the Prothero-Robinson
+/// problem with `lambda = 1e4` at `rtol = 1e-10` it takes 2.4 times the steps of `beta = 0`.
+pub const MODEL_DOP853_BETA: f64 = 0.08;
+
+/// The integrator options the package runs the model with by default: the reference code's
+/// ([`Options::for_method`]), except DOP853's `beta` ([`MODEL_DOP853_BETA`]). `Auto`'s phases
+/// keep their reference codes' step control.
+pub fn model_options(method: Method) -> Options {
+    let reference = Options::for_method(method);
+    match method {
+        Method::Dop853 => Options {
+            beta: MODEL_DOP853_BETA,
+            ..reference
+        },
+        _ => reference,
+    }
+}
+
 /// A quantity of the model addressed by name: a state component or an observable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Quantity {

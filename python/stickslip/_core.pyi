@@ -97,6 +97,7 @@ def solve(
     friction: str = "tanh",
     method: str = "dopri5",
     parts: list[str] | None = None,
+    beta: float | None = None,
 ) -> dict[str, Any]: ...
 def reduced_state_names(parts: list[str]) -> list[str]: ...
 def reduced_rhs(
@@ -165,6 +166,7 @@ def sweep_chunk(
     method: str = "dopri5",
     friction: str = "tanh",
     threads: int | None = None,
+    beta: float | None = None,
 ) -> dict[str, Any]: ...
 def lyapunov(
     params: npt.NDArray[np.float64],

@@ -128,6 +128,27 @@ def _positive(
     raise OptionError(f"{name} must be a positive number, got {value!r}", name)
 
 
+#: The methods whose step control has the PI exponent ``beta`` (Hairer's explicit codes).
+_BETA_METHODS = ("dopri5", "dop853")
+
+
+def step_control_beta(beta: float | None, method: str) -> float | None:
+    """Checks the ``beta`` option against ``method``; None keeps the method's default."""
+    if beta is None:
+        return None
+    if method not in _BETA_METHODS:
+        raise OptionError(
+            f"beta applies to method 'dopri5' or 'dop853' only (RODAS has its own step "
+            f"control, 'auto' uses each phase's default), got method {method!r}",
+            "beta",
+        )
+    real = isinstance(beta, numbers.Real) and not isinstance(beta, bool | np.bool_)
+    value = float(beta) if real else math.nan
+    if not 0.0 <= value <= 0.2:
+        raise OptionError(f"beta must be a number in [0, 0.2], got {beta!r}", "beta")
+    return value
+
+
 def _tolerance(name: str, value: float | npt.ArrayLike, n: int = len(STATE_NAMES)) -> list[float]:
     if type(value) is float and 0.0 < value < math.inf and (name != "rtol" or value >= _RTOL_FLOOR):
         # The common call, a plain positive float: the checks below would all pass.
@@ -193,6 +214,7 @@ def simulate(
     warn_stiff: bool = True,
     raise_on_failure: bool = True,
     parts: Parts | Sequence[str] | None = None,
+    beta: float | None = None,
 ) -> Solution:
     """Integrates the paper's Eq. (1)-(5) with an adaptive method of Hairer's family.
 
@@ -261,6 +283,12 @@ def simulate(
         integrated: the state holds only the present ones (``Parts.only("friction")`` is the
         classic 1-DOF stick-slip oscillator, states ``x1 x1_dot``), and ``solution.y``,
         ``solution["x1"]`` and ``y0`` follow that layout.
+    beta : float, optional
+        PI exponent of the step control of ``"dopri5"`` and ``"dop853"`` (``WORK(5)`` of
+        Hairer's codes), in ``[0, 0.2]``; larger values damp oscillating step sizes. Default:
+        DOPRI5 ``0.04`` (``dopri5.f``'s), DOP853 ``0.08`` (``dop853.f`` has ``0``, which
+        makes its steps exactly; ``0.08`` needs 5-19 % fewer evaluations at equal error on
+        this model's cases, see ``benches/README.md``).
 
     Returns
     -------
@@ -344,6 +372,7 @@ def simulate(
         "event_scan": int(event_scan),
         "friction": friction,
         "method": method,
+        "beta": step_control_beta(beta, method),
     }
     # The full model runs its own right-hand side; a reduced one names its present parts.
     parts_arg = None if model.is_full else list(model.present)

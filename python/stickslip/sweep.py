@@ -21,7 +21,7 @@ from .errors import InputError, OptionError, SweepStoreError, TimeSpanError
 from .events import QUANTITY_NAMES, Event
 from .fixed_points import FixedPoint, fixed_points
 from .params import Params
-from .simulate import _positive, _state, _tolerance
+from .simulate import _positive, _state, _tolerance, step_control_beta
 from .solution import STATE_NAMES
 
 if TYPE_CHECKING:
@@ -138,6 +138,7 @@ def make_plan(
     stiffness_interval: int = 1000,
     method: str = "dopri5",
     friction: str = "tanh",
+    beta: float | None = None,
 ) -> SweepPlan:
     """Checks the arguments of :func:`sweep` (same names) and builds the plan."""
     params = Params() if params is None else params
@@ -198,6 +199,10 @@ def make_plan(
         "atol": _tolerance("atol", atol),
         "max_step": float(max_step),
     }
+    # Only when given, so that the plans (and hashes) of sweeps without it stay as they were.
+    checked_beta = step_control_beta(beta, method)
+    if checked_beta is not None:
+        options["beta"] = checked_beta
     for name, value, least, most in (
         ("max_steps", max_steps, 1, 2**64 - 1),
         ("event_scan", event_scan, 1, _core.MAX_EVENT_SCAN),
@@ -358,7 +363,7 @@ def sweep(
         ``"divergence"``), ``max_spread`` (12), ``d0`` (1e-8) of :func:`~stickslip.lyapunov`,
         and the integrator options ``rtol``, ``atol``,
         ``max_step``, ``max_steps``, ``event_scan``, ``stiffness_interval``, ``method``
-        (:data:`METHODS`) and ``friction`` (``"tanh"`` or ``"switch"``) of
+        (:data:`METHODS`), ``friction`` (``"tanh"`` or ``"switch"``) and ``beta`` of
         :func:`~stickslip.simulate`.
 
     Returns

@@ -20,7 +20,7 @@ use crate::model::{
     rhs, simulate_reduced, transitions, Mode, Observable, Params, Parts, N_PARAMS, N_STATES,
 };
 use crate::ode::{FailureKind, Method, Options, Output, Solution, Status};
-use crate::simulate::{simulate_run, EventSpec, Friction, Quantity, RunSpec};
+use crate::simulate::{model_options, simulate_run, EventSpec, Friction, Quantity, RunSpec};
 
 pub(super) fn params_from(values: &PyReadonlyArray1<'_, f64>) -> Result<Params, BindingError> {
     let v = values
@@ -176,7 +176,7 @@ pub(super) fn parts_from(names: &[String]) -> Result<Parts, BindingError> {
     params, t_span, y0, *, rtol, atol, t_eval=None, dense_output=false,
     max_step=f64::INFINITY, first_step=None, max_steps=100_000, events=Vec::new(),
     stiffness_interval=1000, stop_on_stiffness=false, event_scan=4, friction="tanh",
-    method="dopri5", parts=None
+    method="dopri5", parts=None, beta=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve_py<'py>(
@@ -198,6 +198,7 @@ pub fn solve_py<'py>(
     friction: &str,
     method: &str,
     parts: Option<Vec<String>>,
+    beta: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params)?;
     let parts = parts.as_deref().map(parts_from).transpose()?;
@@ -228,6 +229,7 @@ pub fn solve_py<'py>(
         Some(a) => Output::Times(a.as_slice()?.to_vec()),
         None => Output::Steps,
     };
+    let defaults = model_options(method);
     let opts = Options {
         rtol,
         atol,
@@ -237,7 +239,8 @@ pub fn solve_py<'py>(
         stiffness_interval,
         stop_on_stiffness,
         event_scan,
-        ..Options::for_method(method)
+        beta: beta.unwrap_or(defaults.beta),
+        ..defaults
     };
     let specs: Vec<EventSpec> = events
         .into_iter()

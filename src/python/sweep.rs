@@ -13,7 +13,7 @@ use super::solve::{params_from, state_from};
 use super::watch::watched;
 use crate::model::N_STATES;
 use crate::ode::{Method, Options};
-use crate::simulate::Friction;
+use crate::simulate::{model_options, Friction};
 use crate::sweep::{
     run, Attractors, LyapunovEstimator, LyapunovMeasure, MeasureSpec, PointStatus, Points, Section,
     SweepResult, SweepSpec,
@@ -47,7 +47,7 @@ fn table(a: &PyReadonlyArray2<'_, f64>, what: &str) -> Result<(usize, Vec<f64>),
     stiffness_interval=1000, event_scan=4, final_state=true, trajectory=false,
     attractor_states=None, attractor_ids=Vec::new(), attractor_tol=1e-2, poincare=None,
     extrema=None, stick_threshold=None, lyapunov=None, transient, n_samples=1000,
-    method="dopri5", friction="tanh", threads=None
+    method="dopri5", friction="tanh", threads=None, beta=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_chunk_py<'py>(
@@ -80,6 +80,7 @@ pub fn sweep_chunk_py<'py>(
     method: &str,
     friction: &str,
     threads: Option<usize>,
+    beta: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // Copy everything out of Python objects: nothing borrowed may cross the lock release below.
     let base = params_from(&params)?;
@@ -156,7 +157,8 @@ pub fn sweep_chunk_py<'py>(
             max_steps,
             stiffness_interval,
             event_scan,
-            ..Options::for_method(method)
+            beta: beta.unwrap_or(model_options(method).beta),
+            ..model_options(method)
         },
         measures: MeasureSpec {
             final_state,

@@ -269,6 +269,11 @@ def test_core_rejects_bad_times_on_its_own() -> None:
         ("event_scan", 2**63, ("at most 1000",)),
         ("stiffness_interval", -1, ("at least 0",)),
         ("stiffness_interval", 1.0, ("integer",)),
+        ("beta", -0.01, ("[0, 0.2]",)),
+        ("beta", 0.3, ("[0, 0.2]",)),
+        ("beta", math.nan, ("[0, 0.2]",)),
+        ("beta", "pi", ("[0, 0.2]",)),
+        ("beta", True, ("[0, 0.2]",)),
     ],
 )
 def test_bad_options(option: str, value: Any, words: tuple[str, ...]) -> None:
@@ -281,8 +286,21 @@ def test_good_option_forms_are_accepted() -> None:
         {"rtol": np.float32(1e-6)},
         {"max_step": np.float64(0.1), "first_step": 1e-4},
         {"max_steps": np.int64(10**6), "stiffness_interval": 0, "event_scan": 1},
+        {"beta": 0, "method": "dop853"},
+        {"beta": np.float64(0.1)},
     ):
         assert simulate(None, (0.0, 0.1), **kwargs).success, kwargs
+
+
+def test_beta_is_rejected_for_methods_without_it() -> None:
+    for method in ("rodas", "auto"):
+        raises_input(
+            OptionError,
+            "beta",
+            lambda m=method: simulate(None, (0.0, 0.1), method=m, beta=0.04),
+            "dopri5",
+            repr(method),
+        )
 
 
 def test_core_rejects_bad_options_with_the_field() -> None:
@@ -297,6 +315,7 @@ def test_core_rejects_bad_options_with_the_field() -> None:
         ("max_steps", {"rtol": [1e-6], "atol": [1e-9], "max_steps": 0}),
         ("event_scan", {"rtol": [1e-6], "atol": [1e-9], "event_scan": 0}),
         ("event_scan", {"rtol": [1e-6], "atol": [1e-9], "event_scan": 10**6}),
+        ("beta", {"rtol": [1e-6], "atol": [1e-9], "beta": 0.25}),
     ]
     for field, kwargs in cases:
         with pytest.raises(OptionError) as info:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import pickle
 import warnings
+from typing import Any
 
 import numpy as np
 import pytest
@@ -137,7 +138,8 @@ def hairer_dop853(params: Params, tol: float, dfactor: float) -> dict[str, int]:
 
 @pytest.mark.parametrize("tol", [1e-6, 1e-9, 1e-11])
 def test_dop853_counts_match_hairers_dop853_on_the_fig5_case(tol: float) -> None:
-    ours = simulate(FIG5, SPAN, rtol=tol, atol=tol * 1e-3, method="dop853").stats
+    # beta = 0 is dop853.f's default (ours is 0.08, see the test below).
+    ours = simulate(FIG5, SPAN, rtol=tol, atol=tol * 1e-3, method="dop853", beta=0.0).stats
     ref = hairer_dop853(FIG5, tol, 0.333)
     print(f"tol {tol:g}: ours {ours}; Hairer's DOP853 (scipy) {ref}")
     # dop853.f's NFCN identity: f0, HINIT, 11 per step, 1 per accepted step.
@@ -147,6 +149,28 @@ def test_dop853_counts_match_hairers_dop853_on_the_fig5_case(tol: float) -> None
     assert ours.n_rhs <= 1.02 * ref["n_rhs"]
     assert ours.n_accepted <= ref["n_accepted"] + 2
     assert ours.n_rhs >= 0.8 * ref["n_rhs"]
+
+
+@pytest.mark.parametrize("tol", [1e-6, 1e-9])
+def test_dop853_default_beta_damps_the_step_oscillation_of_beta_0(
+    references: dict[str, np.ndarray], tol: float
+) -> None:
+    # The package's DOP853 runs with the PI exponent beta = 0.08 (dop853.f: 0). On the Fig. 5
+    # case dop853.f's pure integral control rejects about one step in five; the PI control nearly
+    # none, and its error at the same tolerance is no larger.
+    kw: dict[str, Any] = {"rtol": tol, "atol": tol * 1e-3, "method": "dop853", "dense_output": True}
+    default = simulate(FIG5, SPAN, **kw)
+    explicit = simulate(FIG5, SPAN, beta=0.08, **kw)
+    plain = simulate(FIG5, SPAN, beta=0.0, **kw)
+    assert np.array_equal(default.y, explicit.y) and default.nfev == explicit.nfev
+    d, p = default.stats, plain.stats
+    print(f"tol {tol:g}: beta 0.08 {d}; beta 0 {p}")
+    assert p.n_rejected > 0.1 * p.n_steps
+    assert d.n_rejected < 0.02 * d.n_steps
+    err_d = position_error(default, references["fig5"])
+    err_p = position_error(plain, references["fig5"])
+    print(f"error at t = {T_CHECK}: beta 0.08 {err_d:.2e}, beta 0 {err_p:.2e}")
+    assert err_d <= err_p
 
 
 # -- agreement and cost on the paper's cases ---------------------------------------------------
@@ -181,8 +205,18 @@ def test_all_methods_agree_with_a_tight_reference(
 def test_dop853_needs_about_half_the_evaluations_of_dopri5_at_rtol_1e_10(
     references: dict[str, np.ndarray],
 ) -> None:
+    # dop853.f's step control (beta = 0), as the claim is about the method. The package's
+    # default beta = 0.08 needs 0.6 of DOPRI5's evaluations here, for an error 50 times smaller.
     runs = {
-        m: simulate(FIG5, SPAN, rtol=1e-10, atol=1e-13, method=m, dense_output=True)
+        m: simulate(
+            FIG5,
+            SPAN,
+            rtol=1e-10,
+            atol=1e-13,
+            method=m,
+            dense_output=True,
+            beta=0.0 if m == "dop853" else None,
+        )
         for m in EXPLICIT
     }
     for m, sol in runs.items():

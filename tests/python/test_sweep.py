@@ -333,6 +333,8 @@ def test_bad_grids_name_the_key(grid, error, field, match):
         ({"rtol": -1.0}, "rtol"),
         ({"max_steps": 0}, "max_steps"),
         ({"fixed_points": np.zeros((2, 3)), "measures": ("attractor",)}, "fixed_points"),
+        ({"beta": 0.5, "method": "dop853"}, "beta"),
+        ({"beta": 0.04, "method": "rodas"}, "beta"),
     ],
 )
 def test_bad_options_name_the_option(kwargs, field):

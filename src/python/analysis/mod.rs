@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 use super::error::BindingError;
 use crate::analysis::AnalysisError;
 use crate::ode::{Method, Options, Stats};
-use crate::simulate::Friction;
+use crate::simulate::{model_options, Friction};
 
 pub(super) fn friction_from(name: &str) -> Result<Friction, BindingError> {
     Friction::from_name(name).ok_or_else(|| {
@@ -50,7 +50,7 @@ pub(super) fn ode_options(
         atol,
         max_step,
         max_steps,
-        ..Options::for_method(method)
+        ..model_options(method)
     })
 }
 
