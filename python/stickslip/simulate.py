@@ -118,6 +118,8 @@ def _positive(
 ) -> None:
     if value is None and allow_none:
         return
+    if type(value) is float and value > 0 and (allow_inf or value < math.inf):
+        return  # the common call, ahead of the slower checks for the other number types
     real = isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
     try:
         v = float(value) if real and value is not None else math.nan
@@ -169,27 +171,16 @@ def _tolerance(name: str, value: float | npt.ArrayLike, n: int = len(STATE_NAMES
     return [float(v) for v in arr]
 
 
-def _times(t_eval: npt.ArrayLike, t0: float, t1: float) -> npt.NDArray[np.float64]:
-    """``t_eval`` as a contiguous 1-D array, checked with ``field="t_eval"`` in the errors."""
+def _times(t_eval: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``t_eval`` as a contiguous 1-D float array, checked with ``field="t_eval"`` in the errors.
+
+    That the times lie in ``t_span`` and are strictly monotone in the direction of integration
+    the core checks (naming the first offending entry): one pass in Rust instead of five array
+    operations here, which cost more than a loose run's integration.
+    """
     te = _real_array(t_eval, "t_eval", TimeSpanError, "an array of times")
     if te.ndim != 1:
         raise TimeSpanError(f"t_eval must be 1-dimensional, got shape {te.shape}", "t_eval")
-    lo, hi = min(t0, t1), max(t0, t1)
-    if te.size == 0:
-        return te
-    inside = (te >= lo) & (te <= hi)  # NaN is outside too
-    if not inside.all():
-        i = int(np.flatnonzero(~inside)[0])
-        raise TimeSpanError(f"t_eval[{i}] = {te[i]} lies outside t_span [{t0}, {t1}]", "t_eval")
-    later = te[1:] > te[:-1] if t1 > t0 else te[1:] < te[:-1]
-    if not later.all():
-        back = np.flatnonzero(~later)
-        raise TimeSpanError(
-            "t_eval must be strictly monotone in the direction of integration "
-            f"(t_eval[{int(back[0]) + 1}] = {te[int(back[0]) + 1]} follows "
-            f"{te[int(back[0])]})",
-            "t_eval",
-        )
     return te
 
 
@@ -346,7 +337,7 @@ def simulate(
             f"method must be one of {', '.join(map(repr, _core.METHODS))}, got {method!r}",
             "method",
         )
-    te = None if t_eval is None else _times(t_eval, t0, t1)
+    te = None if t_eval is None else _times(t_eval)
     try:
         evs = tuple(events)
     except TypeError:

@@ -26,6 +26,7 @@ Array = npt.NDArray[np.float64]
 
 
 @functools.lru_cache(maxsize=64)
+@functools.cache
 def _index_of(names: tuple[str, ...]) -> dict[str, int]:
     """Row of each state name; one dict per layout (read-only by convention)."""
     return {name: i for i, name in enumerate(names)}
@@ -64,6 +65,14 @@ class Stats:
     """The method the run started with (``"auto"`` resolved to ``"dopri5"`` or ``"dop853"``)."""
     switched_at: float | None = None
     """With ``method="auto"``: the time from which RODAS took over, if it did."""
+
+    @classmethod
+    def _from_core(cls, counters: dict[str, Any]) -> Stats:
+        """The core's counters (every field, already of its type) without the frozen
+        dataclass's field-by-field ``__init__``, which costs a tenth of a loose run."""
+        stats = object.__new__(cls)
+        stats.__dict__.update(counters)
+        return stats
 
 
 class Solution:
@@ -135,7 +144,7 @@ class Solution:
         self.message: str = str(raw["message"])
         stats = dict(raw["stats"])
         stats["stiff_spans"] = tuple((float(a), float(b)) for a, b in stats.get("stiff_spans", ()))
-        self.stats = Stats(**stats)
+        self.stats = Stats._from_core(stats)
         self.nfev: int = self.stats.n_rhs
         self.njev: int = self.stats.n_jac
         self.nlu: int = self.stats.n_lu

@@ -38,8 +38,9 @@ pub enum InputError {
     /// Start and end of the time span coincide.
     #[error("t_span is empty: start and end are both {0}")]
     EmptySpan(f64),
-    /// Requested output times outside the span or not monotone in the direction of integration.
-    #[error("t_eval {0}")]
+    /// Requested output times outside the span or not monotone in the direction of integration;
+    /// the message names the first offending entry, `t_eval[i]`.
+    #[error("{0}")]
     BadTimes(String),
     /// The initial state is not admissible for the system.
     #[error("y0 is not an admissible initial state: {0}")]

@@ -46,12 +46,14 @@ pub(super) fn check_input<S: System + ?Sized>(
         for (i, &ti) in times.iter().enumerate() {
             if !(ti >= lo && ti <= hi) {
                 return Err(InputError::BadTimes(format!(
-                    "[{i}] = {ti} lies outside t_span [{t0}, {t_end}]"
+                    "t_eval[{i}] = {ti} lies outside t_span [{t0}, {t_end}]"
                 )));
             }
             if i > 0 && (ti - times[i - 1]) * dir <= 0.0 {
                 return Err(InputError::BadTimes(format!(
-                    "must be strictly monotone in the direction of integration (at index {i})"
+                    "t_eval must be strictly monotone in the direction of integration \
+                     (t_eval[{i}] = {ti} follows {})",
+                    times[i - 1]
                 )));
             }
         }

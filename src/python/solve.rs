@@ -8,6 +8,7 @@ use numpy::{
     PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyValueError;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -317,18 +318,21 @@ fn solution_dict(
             .map(|tr| (tr.t, tr.block, tr.from.name(), tr.to.name()))
             .collect();
         d.set_item(
-            "mode",
+            intern!(py, "mode"),
             modes_at(&sol.modes, &sol.t, forward).into_pyarray(py),
         )?;
-        d.set_item("transitions", trans)?;
-        d.set_item("modes", &sol.modes)?;
+        d.set_item(intern!(py, "transitions"), trans)?;
+        d.set_item(intern!(py, "modes"), &sol.modes)?;
     } else {
-        d.set_item("mode", py.None())?;
-        d.set_item("transitions", Vec::<(f64, usize, &str, &str)>::new())?;
-        d.set_item("modes", Vec::<(f64, u64)>::new())?;
+        d.set_item(intern!(py, "mode"), py.None())?;
+        d.set_item(
+            intern!(py, "transitions"),
+            Vec::<(f64, usize, &str, &str)>::new(),
+        )?;
+        d.set_item(intern!(py, "modes"), Vec::<(f64, u64)>::new())?;
     }
-    d.set_item("t", sol.t.into_pyarray(py))?;
-    d.set_item("y", sol.y.into_pyarray(py).reshape([m, n])?)?;
+    d.set_item(intern!(py, "t"), sol.t.into_pyarray(py))?;
+    d.set_item(intern!(py, "y"), sol.y.into_pyarray(py).reshape([m, n])?)?;
     let mut t_events = Vec::with_capacity(sol.events.len());
     let mut y_events = Vec::with_capacity(sol.events.len());
     for rec in sol.events {
@@ -336,53 +340,56 @@ fn solution_dict(
         t_events.push(rec.t.into_pyarray(py));
         y_events.push(rec.y.into_pyarray(py).reshape([k, n])?);
     }
-    d.set_item("t_events", t_events)?;
-    d.set_item("y_events", y_events)?;
+    d.set_item(intern!(py, "t_events"), t_events)?;
+    d.set_item(intern!(py, "y_events"), y_events)?;
     let s = &sol.stats;
     let stats = PyDict::new(py);
-    stats.set_item("n_rhs", s.n_rhs)?;
-    stats.set_item("n_steps", s.n_steps)?;
-    stats.set_item("n_accepted", s.n_accepted)?;
-    stats.set_item("n_rejected", s.n_rejected)?;
-    stats.set_item("n_stiff", s.n_stiff)?;
-    stats.set_item("stiff_at", s.stiff_at)?;
-    stats.set_item("n_switches", s.n_switches)?;
-    stats.set_item("n_jac", s.n_jac)?;
-    stats.set_item("n_lu", s.n_lu)?;
-    stats.set_item("n_stiff_steps", s.n_stiff_steps)?;
-    stats.set_item("stiff_spans", &sol.stiff_spans)?;
-    stats.set_item("method", s.method.name())?;
-    stats.set_item("switched_at", s.switched_at)?;
-    d.set_item("stats", stats)?;
+    stats.set_item(intern!(py, "n_rhs"), s.n_rhs)?;
+    stats.set_item(intern!(py, "n_steps"), s.n_steps)?;
+    stats.set_item(intern!(py, "n_accepted"), s.n_accepted)?;
+    stats.set_item(intern!(py, "n_rejected"), s.n_rejected)?;
+    stats.set_item(intern!(py, "n_stiff"), s.n_stiff)?;
+    stats.set_item(intern!(py, "stiff_at"), s.stiff_at)?;
+    stats.set_item(intern!(py, "n_switches"), s.n_switches)?;
+    stats.set_item(intern!(py, "n_jac"), s.n_jac)?;
+    stats.set_item(intern!(py, "n_lu"), s.n_lu)?;
+    stats.set_item(intern!(py, "n_stiff_steps"), s.n_stiff_steps)?;
+    stats.set_item(intern!(py, "stiff_spans"), &sol.stiff_spans)?;
+    stats.set_item(intern!(py, "method"), s.method.name())?;
+    stats.set_item(intern!(py, "switched_at"), s.switched_at)?;
+    d.set_item(intern!(py, "stats"), stats)?;
     match sol.outcome {
         Ok(Status::Finished) => {
-            d.set_item("status", 0)?;
-            d.set_item("terminal_event", py.None())?;
-            d.set_item("failure", py.None())?;
+            d.set_item(intern!(py, "status"), 0)?;
+            d.set_item(intern!(py, "terminal_event"), py.None())?;
+            d.set_item(intern!(py, "failure"), py.None())?;
             d.set_item(
-                "message",
-                "The solver successfully reached the end of the integration interval.",
+                intern!(py, "message"),
+                intern!(
+                    py,
+                    "The solver successfully reached the end of the integration interval."
+                ),
             )?;
         }
         Ok(Status::TerminalEvent(i)) => {
-            d.set_item("status", 1)?;
-            d.set_item("terminal_event", i)?;
-            d.set_item("failure", py.None())?;
+            d.set_item(intern!(py, "status"), 1)?;
+            d.set_item(intern!(py, "terminal_event"), i)?;
+            d.set_item(intern!(py, "failure"), py.None())?;
             d.set_item(
-                "message",
+                intern!(py, "message"),
                 format!("A termination event (event {i}) occurred."),
             )?;
         }
         Err(f) => {
-            d.set_item("status", -1)?;
-            d.set_item("terminal_event", py.None())?;
-            d.set_item("failure", (failure_name(&f.kind), f.t))?;
-            d.set_item("message", f.to_string())?;
+            d.set_item(intern!(py, "status"), -1)?;
+            d.set_item(intern!(py, "terminal_event"), py.None())?;
+            d.set_item(intern!(py, "failure"), (failure_name(&f.kind), f.t))?;
+            d.set_item(intern!(py, "message"), f.to_string())?;
         }
     }
     match sol.dense {
-        Some(inner) => d.set_item("dense", Py::new(py, DenseSolution { inner })?)?,
-        None => d.set_item("dense", py.None())?,
+        Some(inner) => d.set_item(intern!(py, "dense"), Py::new(py, DenseSolution { inner })?)?,
+        None => d.set_item(intern!(py, "dense"), py.None())?,
     }
     Ok(d)
 }

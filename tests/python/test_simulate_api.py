@@ -200,6 +200,11 @@ def test_stats(default_run: Solution) -> None:
     assert default_run.t.size == stats.n_accepted + 1
     with pytest.raises(dataclasses.FrozenInstanceError):
         stats.n_rhs = 0  # type: ignore[misc]
+    # Built from the core's counters without __init__: the same object as through it, and the
+    # core delivers exactly the fields (a missing or extra one would go unnoticed otherwise).
+    assert stats == type(stats)(**dataclasses.asdict(stats))
+    assert vars(stats).keys() == {f.name for f in dataclasses.fields(stats)}
+    assert hash(stats) == hash(type(stats)(**dataclasses.asdict(stats)))
 
 
 def test_stats_with_given_first_step() -> None:
