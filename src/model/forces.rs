@@ -261,7 +261,7 @@ impl<T: Real> Forces<T> {
     /// # Panics
     ///
     /// If `y` has fewer than 16 components.
-    #[inline]
+    #[inline(always)]
     pub fn new_with(p: &Params, inv_eps: f64, y: &[T]) -> Forces<T> {
         let mut f = Self::frictionless(p, y);
         f.Ffr1 = friction(f.N1, f.v_rel1, p.mu1_st, p.delta1, inv_eps);
@@ -276,7 +276,7 @@ impl<T: Real> Forces<T> {
     /// # Panics
     ///
     /// If `y` has fewer than 16 components.
-    #[inline]
+    #[inline(always)]
     pub fn frictionless(p: &Params, y: &[T]) -> Forces<T> {
         let y = &y[..super::state::N_STATES];
         let [trig1, trig2] = T::sin_cos2(y[PHI1], y[PHI2]);

@@ -53,7 +53,7 @@ pub fn rhs(p: &Params, y: &[f64], dydt: &mut [f64]) {
 /// # Panics
 ///
 /// If `y` or `dydt` has fewer than 16 components.
-#[inline]
+#[inline(always)]
 pub fn rhs_with(p: &Params, inv: &Reciprocals, y: &[f64], dydt: &mut [f64]) {
     rhs_generic_with(p, inv, y, dydt);
 }
@@ -74,7 +74,7 @@ pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
 /// # Panics
 ///
 /// If `y` or `dydt` has fewer than 16 components.
-#[inline]
+#[inline(always)]
 pub fn rhs_generic_with<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &mut [T]) {
     let f = Forces::new_with(p, inv.eps, y);
     // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
@@ -94,7 +94,7 @@ pub fn rhs_generic_with<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &
 /// # Panics
 ///
 /// If `y` or `dydt` has fewer than 16 components.
-#[inline]
+#[inline(always)]
 pub fn rhs_given_blocks<T: Real>(
     p: &Params,
     inv: &Reciprocals,
