@@ -23,6 +23,8 @@
 //! 60-digit arithmetic by `tests/model_tanh.rs`. Only `+`, `-`, `*` and `/` are used (no fused
 //! multiply-add, as in `trig.rs`), so the results are the same bits on every target.
 
+use super::trig::ROUNDER;
+
 /// `ln 2 = LN2_HI + LN2_LO`: its first 32 significant bits (the low 21 bits of the `f64` are
 /// zero, so `k LN2_HI` is exact for `|k| < 2^21`) and the rest rounded to `f64` (300-bit
 /// arithmetic).
@@ -30,9 +32,6 @@ const LN2_HI: f64 = 0.693_147_180_369_123_8;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// `1 / ln 2`.
 const INV_LN2: f64 = std::f64::consts::LOG2_E;
-/// `1.5 * 2^52`: adding it rounds to the nearest integer (ties to even) and leaves that integer
-/// in the low bits of the mantissa, for `|v| < 2^51`.
-const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// `1/n!` for `n = 2..=13`, the Taylor coefficients of `expm1 r = r + r^2 (C[0] + C[1] r + ...)`.
 const C: [f64; 12] = [
     0.5,

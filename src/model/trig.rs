@@ -42,8 +42,8 @@ const PIO2_1: f64 = 1.570_796_326_734_125_6;
 const PIO2_2: f64 = 6.077_100_506_303_966e-11;
 const PIO2_3: f64 = 2.022_266_248_795_950_6e-21;
 /// `1.5 * 2^52`: adding it rounds to the nearest integer (ties to even) and leaves that integer
-/// in the low bits of the mantissa, for `|v| < 2^51`.
-const ROUNDER: f64 = 6_755_399_441_055_744.0;
+/// in the low bits of the mantissa, for `|v| < 2^51`. Also `tanh`'s reduction uses it.
+pub(super) const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
 /// `2^-27`.
 const TINY: f64 = 7.450_580_596_923_828e-9;
