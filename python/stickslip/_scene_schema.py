@@ -34,7 +34,17 @@ METHODS: tuple[str, ...] = tuple(_core.METHODS)
 
 TABLES = ("params", "initial", "run", "outputs", "model")
 _TOP_KEYS = ("name", "description", "extends", *TABLES)
-_RUN_KEYS = ("t_end", "t_span", "method", "rtol", "atol", "max_step", "max_steps", "samples")
+_RUN_KEYS = (
+    "t_end",
+    "t_span",
+    "method",
+    "rtol",
+    "atol",
+    "max_step",
+    "max_steps",
+    "samples",
+    "beta",
+)
 _OUTPUT_KEYS = ("figures", "data", "fixed_points")
 _MODEL_KEYS = ("parts", "friction")
 #: Friction laws (``[model].friction``): those of :func:`~stickslip.simulate`.
@@ -182,6 +192,10 @@ def _check_run_value(label: str, key: str, value: object) -> None:
             raise SceneError(label, f"expected an integer, got {_describe(value)}", path)
         if value < 1:
             raise SceneError(label, f"must be at least 1, got {value}", path)
+    elif key == "beta":
+        v = _number(label, path, value)
+        if not 0.0 <= v <= 0.2:
+            raise SceneError(label, f"must be a number in [0, 0.2], got {value!r}", path)
     elif key == "samples":
         if value == "steps":
             return

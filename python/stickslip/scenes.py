@@ -12,8 +12,8 @@ ending in ``.toml`` relative to the extending file), and the tables
     Initial state by :data:`~stickslip.STATE_NAMES`; components not given are zero.
 ``[run]``
     ``t_end`` (span ``[0, t_end]``) or ``t_span = [t0, t1]``; ``method`` (one of
-    :data:`METHODS`), ``rtol``, ``atol``, ``max_step``, ``max_steps`` as in
-    :func:`~stickslip.simulate`;
+    :data:`METHODS`), ``rtol``, ``atol``, ``max_step``, ``max_steps``, ``beta`` (``"dopri5"``
+    and ``"dop853"`` only) as in :func:`~stickslip.simulate`;
     ``samples``: the number of uniform output times, or ``"steps"`` for every accepted step.
 ``[outputs]``
     ``figures``: a list of :data:`FIGURE_KINDS`; ``data``: write the solution;
@@ -97,6 +97,9 @@ class RunOptions:
     """Largest number of steps."""
     samples: int | None = None
     """Number of uniform output times, or None for every accepted step."""
+    beta: float | None = None
+    """PI exponent of the step control of ``"dopri5"`` and ``"dop853"``; None is the
+    method's default (see :func:`~stickslip.simulate`)."""
 
     def t_eval(self) -> npt.NDArray[np.float64] | None:
         """The output times, shape ``(samples,)``, or None (every accepted step)."""
@@ -114,6 +117,7 @@ class RunOptions:
             "max_step": self.max_step if math.isfinite(self.max_step) else "inf",
             "max_steps": self.max_steps,
             "samples": "steps" if self.samples is None else self.samples,
+            **({} if self.beta is None else {"beta": self.beta}),
         }
 
 
@@ -197,6 +201,7 @@ class Scene:
             max_step=run.max_step,
             max_steps=run.max_steps,
             method=run.method,
+            beta=run.beta,
             friction=self.friction,
             parts=self.parts,
         )
@@ -400,9 +405,17 @@ def _build_run(label: str, run: dict[str, Any], required: bool) -> RunOptions | 
         return None
     options = {**_RUN_DEFAULTS, **{k: v for k, v in run.items() if k not in ("t_end", "t_span")}}
     samples = options["samples"]
+    beta = options.get("beta")
+    if beta is not None and options["method"] not in ("dopri5", "dop853"):
+        raise SceneError(
+            label,
+            f"beta applies to method 'dopri5' or 'dop853' only, not '{options['method']}'",
+            "[run].beta",
+        )
     return RunOptions(
         t_span=t_span,
         method=str(options["method"]),
+        beta=None if beta is None else float(beta),
         rtol=float(options["rtol"]),
         atol=float(options["atol"]),
         max_step=float(options["max_step"]),

@@ -176,6 +176,12 @@ def test_overrides_layer():
         ("[run]\nt_span = [1.0, 1.0]", "[run].t_span: must be two distinct finite times"),
         ("[run]\nt_end = 1.0\nt_span = [0.0, 2.0]", "[run]: give either t_end or t_span"),
         ("[run]\nrtl = 1e-6", "[run].rtl: unknown key 'rtl'; did you mean 'rtol'"),
+        ("[run]\nbeta = 0.3", "[run].beta: must be a number in [0, 0.2], got 0.3"),
+        ('[run]\nbeta = "x"', "[run].beta: expected a number, got string 'x'"),
+        (
+            '[run]\nmethod = "rodas"\nbeta = 0.04',
+            "[run].beta: beta applies to method 'dopri5' or 'dop853' only, not 'rodas'",
+        ),
         ("[foo]\na = 1", "[foo]: unknown table [foo] (expected one of params, initial, run"),
         ("nmae = 'x'", "nmae: unknown key 'nmae'; did you mean 'name'"),
         ("[initial]\nphi3 = 0.1", "[initial].phi3: unknown state 'phi3'; did you mean"),
@@ -291,3 +297,42 @@ def test_in_phase_anti_phase_alternation_of_fig13_only():
     assert np.nanmin(r[t < 100]) > 0.9  # in phase at first
     _, r = correlation("fig11")
     assert np.nanmin(r) > 0.95
+
+
+def test_run_beta_reaches_simulate(tmp_path):
+    # [run].beta is the step control's PI exponent: beta = 0 makes dop853.f's steps, which
+    # reject steps on the Fig. 5 case; the package's default (0.08) rejects none there.
+    body = '[run]\nt_end = 5.0\nmethod = "dop853"\n'
+    plain = load_scene(
+        write(tmp_path, "b0.toml", f'extends = "fig05"\ndescription = "b"\n{body}beta = 0.0\n')
+    )
+    default = load_scene(
+        write(tmp_path, "bd.toml", f'extends = "fig05"\ndescription = "d"\n{body}')
+    )
+    assert plain.run is not None and plain.run.beta == 0.0 and plain.run.to_dict()["beta"] == 0.0
+    assert default.run is not None and default.run.beta is None
+    assert "beta" not in default.run.to_dict()
+    a, b = plain.simulate(), default.simulate()
+    assert a.stats == simulate_stats(plain, beta=0.0)
+    assert b.stats == simulate_stats(default, beta=None)
+    assert a.stats != b.stats
+
+
+def simulate_stats(scene, beta):
+    from stickslip import simulate
+
+    run = scene.run
+    return simulate(
+        scene.params,
+        run.t_span,
+        scene.y0,
+        rtol=run.rtol,
+        atol=run.atol,
+        t_eval=run.t_eval(),
+        max_step=run.max_step,
+        max_steps=run.max_steps,
+        method=run.method,
+        beta=beta,
+        friction=scene.friction,
+        warn_stiff=False,
+    ).stats
