@@ -300,39 +300,16 @@ def test_in_phase_anti_phase_alternation_of_fig13_only():
 
 
 def test_run_beta_reaches_simulate(tmp_path):
-    # [run].beta is the step control's PI exponent: beta = 0 makes dop853.f's steps, which
-    # reject steps on the Fig. 5 case; the package's default (0.08) rejects none there.
-    body = '[run]\nt_end = 5.0\nmethod = "dop853"\n'
-    plain = load_scene(
-        write(tmp_path, "b0.toml", f'extends = "fig05"\ndescription = "b"\n{body}beta = 0.0\n')
-    )
-    default = load_scene(
-        write(tmp_path, "bd.toml", f'extends = "fig05"\ndescription = "d"\n{body}')
-    )
+    # [run].beta is the step control's PI exponent. On the Fig. 5 case dop853.f's beta = 0
+    # rejects about one step in six (the step ratio oscillates); the package's default, 0.08,
+    # rejects none: so the counts show which one ran.
+    body = '[run]\nt_end = 20.0\nmethod = "dop853"\n'
+    head = 'extends = "fig05"\ndescription = "b"\n'
+    plain = load_scene(write(tmp_path, "b0.toml", f"{head}{body}beta = 0.0\n"))
+    default = load_scene(write(tmp_path, "bd.toml", f"{head}{body}"))
     assert plain.run is not None and plain.run.beta == 0.0 and plain.run.to_dict()["beta"] == 0.0
     assert default.run is not None and default.run.beta is None
     assert "beta" not in default.run.to_dict()
-    a, b = plain.simulate(), default.simulate()
-    assert a.stats == simulate_stats(plain, beta=0.0)
-    assert b.stats == simulate_stats(default, beta=None)
-    assert a.stats != b.stats
-
-
-def simulate_stats(scene, beta):
-    from stickslip import simulate
-
-    run = scene.run
-    return simulate(
-        scene.params,
-        run.t_span,
-        scene.y0,
-        rtol=run.rtol,
-        atol=run.atol,
-        t_eval=run.t_eval(),
-        max_step=run.max_step,
-        max_steps=run.max_steps,
-        method=run.method,
-        beta=beta,
-        friction=scene.friction,
-        warn_stiff=False,
-    ).stats
+    a, b = plain.simulate().stats, default.simulate().stats
+    assert a.n_rejected > 0.1 * a.n_steps, a
+    assert b.n_rejected < 0.02 * b.n_steps, b
