@@ -180,6 +180,18 @@ fn bench_rhs(c: &mut Criterion) {
             b.iter(|| at_point(bare, &p, &y, 1))
         });
     }
+    // As a run evaluates it: `StickSlip`'s `System::rhs`, with the parameters' reciprocals
+    // computed once at construction (the public `rhs` above recomputes them per call).
+    let sys = StickSlip::new(p).expect("valid parameters");
+    for (name, y) in [("slip", Y_SLIP), ("stick", stick)] {
+        g.bench_function(format!("in_run/{name}"), |b| {
+            b.iter(|| {
+                let mut d = [0.0; N_STATES];
+                sys.rhs(0.0, black_box(&y), &mut d);
+                black_box(&d);
+            })
+        });
+    }
     g.bench_function("model/slip_chained", |b| {
         b.iter(|| chained(model, &p, &Y_SLIP, 1))
     });
