@@ -176,7 +176,7 @@ def _times(t_eval: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
     That the times lie in ``t_span`` and are strictly monotone in the direction of integration
     the core checks (naming the first offending entry): one pass in Rust instead of five array
-    operations here, which cost more than a loose run's integration.
+    operations here (8 us with 201 times, 2 % of a loose Fig. 5 run).
     """
     te = _real_array(t_eval, "t_eval", TimeSpanError, "an array of times")
     if te.ndim != 1:
