@@ -102,6 +102,10 @@ pub(super) struct Run<'a, S: System + ?Sized> {
     /// Switching-function values and rates at the end of the step being finished.
     pub(super) sw_new: Vec<f64>,
     pub(super) sw_rate_new: Vec<f64>,
+    /// The screen that `land_on_switch` made of the attempt about to be finished: its step end
+    /// time and `screen_switches`' answer, which `finish_step` then reuses (`sw_new` and
+    /// `sw_rate_new` still hold that end) instead of evaluating the same point again.
+    pub(super) landing_screen: Option<(f64, (bool, bool))>,
     pub(super) y_tmp: Vec<f64>,
     pub(super) y_tmp2: Vec<f64>,
     pub(super) next_time: usize,
@@ -148,6 +152,7 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             sw_rates: false,
             sw_new: vec![0.0; n_sw],
             sw_rate_new: vec![0.0; n_sw],
+            landing_screen: None,
             y_tmp: vec![0.0; n],
             y_tmp2: vec![0.0; n],
             next_time: 0,

@@ -75,12 +75,16 @@ impl<S: System + ?Sized> Run<'_, S> {
     /// of the end are taken as they are: there the interpolant is within the tolerance of the
     /// step's ends. Each retry is shorter, so landing ends.
     pub(super) fn land_on_switch<M: Stepper>(&mut self, m: &mut M, h: f64) -> Option<f64> {
+        self.landing_screen = None;
         if self.sw_prev.is_empty() {
             return None;
         }
         // Cleared by the Hermite screen from the step's two ends (where the method has the end
         // derivative): nothing to land on, and no interpolant to sample.
-        if self.screen_switches(m, h, self.t + h).0 {
+        let t_step_end = self.t + h;
+        let screen = self.screen_switches(m, h, t_step_end);
+        self.landing_screen = Some((t_step_end, screen));
+        if screen.0 {
             return None;
         }
         m.build_segment(self.t, &self.y, h, false);
@@ -94,7 +98,11 @@ impl<S: System + ?Sized> Run<'_, S> {
             1e-6,
         );
         let theta = found.first()?.bracket.hi;
-        (theta > MIN_AIM_THETA && theta < 1.0 - LAND_MARGIN).then_some(theta * h)
+        let retry = (theta > MIN_AIM_THETA && theta < 1.0 - LAND_MARGIN).then_some(theta * h);
+        if retry.is_some() {
+            self.landing_screen = None;
+        }
+        retry
     }
 
     /// Whether an output time lies strictly inside the step ending at `t_step_end`.
@@ -133,7 +141,10 @@ impl<S: System + ?Sized> Run<'_, S> {
                 m.complete_segment(sys, &self.y, &mut self.stats);
             }
         }
-        let (screened, end_rates) = self.screen_switches(m, h, t_step_end);
+        let (screened, end_rates) = match self.landing_screen.take() {
+            Some((t, screen)) if t == t_step_end => screen,
+            _ => self.screen_switches(m, h, t_step_end),
+        };
         let theta_tol = EVENT_THETA_TOL + 4.0 * self.opts.uround * self.t.abs() / h.abs();
         let n_scan = self.opts.event_scan;
         let (theta_end, restart, terminal) = loop {
