@@ -95,11 +95,23 @@ pub fn h_lambda(h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: 
     // one running sum would be a chain of dependent additions; the order only rounds.
     let n = y_new.len();
     let (y_stage, f_new, f_stage) = (&y_stage[..n], &f_new[..n], &f_stage[..n]);
+    // Partial sum k takes the components i = k mod 4 in increasing order. Written per chunk of
+    // four with constant lane indices, so that the sums stay in registers (with `num[i % 4]`
+    // they went through the stack, one store-to-load forwarding per component).
     let (mut num, mut den) = ([0.0; 4], [0.0; 4]);
-    for i in 0..n {
+    let mut add = |k: usize, i: usize| {
         let (df, dy) = (f_new[i] - f_stage[i], y_new[i] - y_stage[i]);
-        num[i % 4] += df * df;
-        den[i % 4] += dy * dy;
+        num[k] += df * df;
+        den[k] += dy * dy;
+    };
+    let full = n - n % 4;
+    for c in (0..full).step_by(4) {
+        for k in 0..4 {
+            add(k, c + k);
+        }
+    }
+    for (k, i) in (full..n).enumerate() {
+        add(k, i);
     }
     let (num, den) = (
         (num[0] + num[1]) + (num[2] + num[3]),
