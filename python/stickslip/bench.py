@@ -446,10 +446,17 @@ def _measure_case(
         for j, rtol in enumerate(rtols)
     }
     for entry in entries:
-        with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # peers' own warnings (e.g. jax's) are noise here
+        with _peer_output(entry):
             entry.prepare()
     stop: dict[int, str] = {}
+
+    def failed(i: int, row: Row, rtol: float, exc: Exception) -> None:
+        """A peer's failure is a result, not a crash: recorded, and its tighter rtols skipped."""
+        row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
+        stop[i] = f"skipped: failed at rtol {rtol:g}"
+        bar.update(1)
+        say(f"{case.name} {entries[i].name} rtol {rtol:g}: {row.status}")
+
     for j, rtol in enumerate(rtols):
         atol = ATOL_FACTOR * rtol
         runs: dict[int, tuple[Any, int]] = {}
@@ -461,16 +468,12 @@ def _measure_case(
                 bar.update(1)
                 continue
             try:
-                with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
-                    warnings.simplefilter("ignore")
+                with _peer_output(entry):
                     start = time.perf_counter()
                     run = entry.measure(rtol, atol)
                     first = time.perf_counter() - start
-            except Exception as exc:  # a peer's failure is a result, not a crash
-                row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
-                stop[i] = f"skipped: failed at rtol {rtol:g}"
-                bar.update(1)
-                say(f"{case.name} {entry.name} rtol {rtol:g}: {row.status}")
+            except Exception as exc:
+                failed(i, row, rtol, exc)
                 continue
             runs[i] = (run, _reps(first, quick, entry.family))
         for rep in range(max((reps for _, reps in runs.values()), default=0)):
@@ -479,16 +482,12 @@ def _measure_case(
                     continue
                 entry, row = entries[i], rows[(i, j)]
                 try:
-                    with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
-                        warnings.simplefilter("ignore")
+                    with _peer_output(entry):
                         row.times.extend(_time(partial(entry.solve, rtol, atol), 1))
                 except Exception as exc:  # failed on a repetition after a good first run
-                    row.status = f"failed: {type(exc).__name__}: {str(exc)[:120]}"
                     row.times.clear()
-                    stop[i] = f"skipped: failed at rtol {rtol:g}"
                     del runs[i]
-                    bar.update(1)
-                    say(f"{case.name} {entry.name} rtol {rtol:g}: {row.status}")
+                    failed(i, row, rtol, exc)
         for i, (run, _) in runs.items():
             entry, row = entries[i], rows[(i, j)]
             row.nfev, row.steps, row.nfev_note = run.nfev, run.steps, run.nfev_note
@@ -589,6 +588,15 @@ def run_benchmark(
     notes["max_run"] = cap
     notes["quick"] = quick
     return Result(rows, info, references, notes, tuple(rtols))
+
+
+@contextlib.contextmanager
+def _peer_output(entry: Any) -> Iterator[None]:
+    """Around every call of an entry: numbalsoda's prints silenced, peers' own warnings (e.g.
+    jax's) ignored, which are noise here."""
+    with _quiet_stdout(entry.family == "numbalsoda"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        yield
 
 
 @contextlib.contextmanager

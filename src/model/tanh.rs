@@ -17,7 +17,8 @@
 //! scheme to shorten the dependency chain; then `expm1(y) = 2^k expm1(r) + (2^k - 1)`, where
 //! the product by `2^k` is exact and so is `2^k - 1` up to `k = 53` (beyond, `tanh` rounds to 1
 //! whatever the last bits of `e`), so that the small-argument form, free of cancellation, and
-//! the large-argument form are one formula. The quotient only loses what its two roundings lose: `d ln(e/(e+2)) / d ln e = 2/(e+2) <= 1`.
+//! the large-argument form are one formula. The quotient only loses what its two roundings
+//! lose: `d ln(e/(e+2)) / d ln e = 2/(e+2) <= 1`.
 //!
 //! Accuracy: within 3 ulp of the correctly rounded value, checked against values from
 //! 60-digit arithmetic by `tests/model_tanh.rs`. Only `+`, `-`, `*` and `/` are used (no fused

@@ -146,6 +146,7 @@ pub fn sweep_chunk_py<'py>(
             })
         }
     };
+    let defaults = model_options(method);
     let spec = SweepSpec {
         friction,
         t_span,
@@ -157,8 +158,8 @@ pub fn sweep_chunk_py<'py>(
             max_steps,
             stiffness_interval,
             event_scan,
-            beta: beta.unwrap_or(model_options(method).beta),
-            ..model_options(method)
+            beta: beta.unwrap_or(defaults.beta),
+            ..defaults
         },
         measures: MeasureSpec {
             final_state,
