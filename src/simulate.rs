@@ -22,9 +22,11 @@ pub use crate::ode::Method;
 /// stable step control (its header, `WORK(5)`; HNW II, Section IV.2). On this model `beta = 0`
 /// rejects about one step in five, the step ratio oscillating; with `0.08` nearly no step is
 /// rejected, and at equal error the runs need fewer evaluations: 9-19 % on the Fig. 5 case (error
-/// 1e-5 to 1e-13), 4-13 % on the Fig. 11 case at error 1e-9 to 1e-12 (below that its steps are
-/// stability-bound either way), 5-17 % on the Fig. 6, Fig. 9 and `kappa = 0.3` cases at most
-/// levels (a few levels 2-5 % worse). Measured with the dense tolerance scan of `benches/README.md`.
+/// 1e-5 to 1e-13), 8-27 % on `kappa = 0.3`, up to 13 % on the Fig. 11 case at error 1e-9 to
+/// 1e-12 (2 % more above, where stability bounds its steps). Not on every case: on the Fig. 9
+/// case (`m = 0.1`, `kappa = 0.36`) 4 % more at one level and up to 19 % fewer at others, on
+/// the Fig. 6 case (`m = 0.1`) up to 17 % *more* at error 1e-9 and 1e-10. Measured by
+/// `benches/beta_scan.py`.
 /// It is not `ode`'s default because it is not better everywhere: on the Prothero-Robinson
 /// problem with `lambda = 1e4` at `rtol = 1e-10` it takes 2.4 times the steps of `beta = 0`.
 pub const MODEL_DOP853_BETA: f64 = 0.08;

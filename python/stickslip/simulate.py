@@ -278,8 +278,9 @@ def simulate(
         PI exponent of the step control of ``"dopri5"`` and ``"dop853"`` (``WORK(5)`` of
         Hairer's codes), in ``[0, 0.2]``; larger values damp oscillating step sizes. Default:
         DOPRI5 ``0.04`` (``dopri5.f``'s), DOP853 ``0.08`` (``dop853.f`` has ``0``, which
-        makes its steps exactly; ``0.08`` needs 5-19 % fewer evaluations at equal error on
-        this model's cases, see ``benches/README.md``).
+        makes its steps exactly; at equal error ``0.08`` needs 9-19 % fewer evaluations on
+        the Fig. 5 case, but up to 17 % more on the Fig. 6 case at tight tolerances:
+        ``benches/beta_scan.py``, ``benches/README.md``).
 
     Returns
     -------
