@@ -5,10 +5,10 @@
 
 mod common;
 
-use common::run_steps;
+use common::{method_options as opts, run_steps};
 use stickslip::model::params::Params;
 use stickslip::model::stick_slip::StickSlip;
-use stickslip::ode::{Method, Options, Output, Status, System};
+use stickslip::ode::{Method, Output, Status, System};
 
 /// Relaxation with a saturating restoring term, `y' = cos t - k tanh(y / eps)`: `y` is held in
 /// a layer of width `eps` about 0 (`|cos t| < k`) by a force of slope `k / eps`, stiff in the
@@ -33,16 +33,6 @@ impl System for Relaxation {
     fn time_derivative(&self, t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
         dfdt[0] = -t.sin();
         true
-    }
-}
-
-fn opts(method: Method, rtol: f64, atol: f64) -> Options {
-    Options {
-        method,
-        rtol: vec![rtol],
-        atol: vec![atol],
-        max_steps: 2_000_000,
-        ..Options::default()
     }
 }
 

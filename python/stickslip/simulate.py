@@ -257,8 +257,13 @@ def simulate(
         step, sharpened every 50th step (and every step once positive) by the tangent estimate
         of ``|h lambda|`` from the exact Jacobian, which also sees stiffness that saturates
         within a step (small ``eps``, loose ``rtol``); those probes' Jacobians are not counted
-        in ``njev``. For ``rtol <= 1e-9`` DOP853 throughout (there RODAS's order 4 would cost
-        more steps than stiffness does).
+        in ``njev``. At ``rtol <= 1e-6`` RODAS hands the run back to the explicit method where
+        the stiff stretch ends (the spectral radius of its Jacobian allows the explicit method
+        steps four times RODAS's for 10 steps in a row: a stick phase giving way to slip), and
+        takes over again at the next one (``solution.stats.n_handbacks``). For
+        ``rtol <= 1e-9`` DOP853 (handing over to RODAS only where a trial RODAS step ten times
+        its own passes; there RODAS's order 4 would otherwise cost more steps than stiffness
+        does).
     warn_stiff : bool
         If True (default), a run of an explicit method that was held back by stiffness (at
         least 5% of its accepted steps limited by stability: ``solution.stats.stiff_spans``,

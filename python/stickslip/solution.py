@@ -64,7 +64,10 @@ class Stats:
     method: str = "dopri5"
     """The method the run started with (``"auto"`` resolved to ``"dopri5"`` or ``"dop853"``)."""
     switched_at: float | None = None
-    """With ``method="auto"``: the time from which RODAS took over, if it did."""
+    """With ``method="auto"``: the time from which RODAS first took over, if it did."""
+    n_handbacks: int = 0
+    """With ``method="auto"`` at ``rtol <= 1e-6``: how many times RODAS handed the run back to
+    the explicit method where a stiff stretch ended (a stick phase giving way to slip)."""
 
     @classmethod
     def _from_core(cls, counters: dict[str, Any]) -> Stats:

@@ -77,6 +77,9 @@ pub(super) enum Phase {
     /// `auto`: the stiffness test opened a stiff span; continue with RODAS from the current
     /// point with step `h`.
     Stiff { h: f64 },
+    /// `auto`'s RODAS phase: the stiff stretch has ended; continue with the explicit method
+    /// from the current point with step `h`.
+    NonStiff { h: f64 },
 }
 
 /// All state of one integration, shared by the phases of an `auto` run.
@@ -215,7 +218,9 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
     }
 
     /// The step loop with method `m` from the current point and first step `h`. With
-    /// `switch_on_stiff`, returns [`Phase::Stiff`] after the step that opened a stiff span.
+    /// `switch_on_stiff`, returns [`Phase::Stiff`] after the step that opened a stiff span; a
+    /// stiff method watching for the end of the stiff stretch ([`Stepper::hands_back`])
+    /// returns [`Phase::NonStiff`] after the step that found it.
     pub(super) fn integrate<M: Stepper>(
         &mut self,
         m: &mut M,
@@ -324,6 +329,9 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
             h = self.capped(h_next);
             if go_stiff {
                 return Phase::Stiff { h };
+            }
+            if m.hands_back() {
+                return Phase::NonStiff { h };
             }
         }
     }

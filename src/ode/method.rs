@@ -8,9 +8,13 @@
 //!   (HNW II, Sec. VI.4), for stiff problems such as the paper's `tanh(v/eps)` friction in
 //!   stick phases.
 //! * [`Method::Auto`]: at moderate tolerances DOPRI5, continued by `Rodas` from the point where
-//!   the stiffness test says the explicit method is held back by stability (the one-way switch
-//!   in LSODA's spirit, Petzold 1983, without the switch back: in the paper's stick-slip runs
-//!   stiff phases recur, so returning would only buy new detections); at tight tolerances
+//!   the stiffness test says the explicit method is held back by stability, in LSODA's spirit
+//!   (Petzold 1983); at `rtol <= 1e-6` RODAS hands the run back where the stiff stretch ends
+//!   (the spectral radius of its Jacobian says the explicit method could take steps four times
+//!   longer: `rodas/handback.rs`), since each stick phase of the paper's model is followed by a
+//!   slip phase where RODAS's order 4 costs far more than the explicit method; at looser
+//!   tolerances the explicit method would be slow to see the next stick phase, and the switch
+//!   is one-way ([`AUTO_HANDBACK_RTOL`]). At tight tolerances
 //!   DOP853, since there RODAS's order 4 needs about as many steps as the stability limit costs
 //!   an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the time
 //!   of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000). Only where
@@ -28,6 +32,18 @@ use std::fmt;
 /// at `1e-6` the two are about even (measured 6 800 against 7 600).
 pub const AUTO_DOP853_RTOL: f64 = 1e-9;
 
+/// Relative tolerance at or below which [`Method::Auto`]'s RODAS phases hand the run back to the
+/// explicit method where the stiff stretch ends (`rodas/handback.rs`); above it RODAS goes on
+/// to the end once it has taken over.
+///
+/// At looser tolerances the explicit method is slow to find the next stiff stretch (Hairer's
+/// secant estimate misses stick phases there, see `stiffness.rs`), and the stability-limited
+/// steps it takes meanwhile cost more than the handback saves. Measured on the Fig. 11 case
+/// and four variants (`v_dr` 0.01 to 0.05, `m`, `kappa` varied), A/B against the one-way
+/// switch, 2026-12-23: 1.1 to 28 times slower at `rtol = 1e-4`, between 0.6 and 1.7 times at
+/// `1e-5` and `3e-6`, 1.0 to 1.25 times faster at `1e-6` and 1.1 to 1.45 times at `1e-8`.
+pub const AUTO_HANDBACK_RTOL: f64 = 1e-6;
+
 /// An integration method.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -38,8 +54,9 @@ pub enum Method {
     Dop853,
     /// The Rosenbrock method RODAS (order 4, embedded 3, L-stable, 3rd-order dense output).
     Rodas,
-    /// DOPRI5 switching to RODAS when the stiffness test fires, or DOP853 at tight tolerances
-    /// (switching only where RODAS's steps would be ten times longer).
+    /// DOPRI5 switching to RODAS when the stiffness test fires (and back where the stiff
+    /// stretch ends, at `rtol <= 1e-6`), or DOP853 at tight tolerances (switching only where
+    /// RODAS's steps would be ten times longer).
     Auto,
 }
 
@@ -66,6 +83,12 @@ impl Method {
     /// Whether this is an explicit Runge-Kutta method (limited by stability on stiff problems).
     pub fn is_explicit(self) -> bool {
         matches!(self, Self::Dopri5 | Self::Dop853)
+    }
+
+    /// Whether [`Method::Auto`]'s RODAS phases hand back to the explicit method at these
+    /// relative tolerances (the smallest one decides; see [`AUTO_HANDBACK_RTOL`]).
+    pub fn auto_hands_back(rtol: &[f64]) -> bool {
+        rtol.iter().copied().fold(f64::INFINITY, f64::min) <= AUTO_HANDBACK_RTOL
     }
 
     /// The explicit method [`Method::Auto`] runs for the relative tolerances `rtol` (the

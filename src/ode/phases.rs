@@ -1,7 +1,9 @@
-//! The phases of a run: one method from start to end, or `auto`'s explicit phase followed by
-//! RODAS from the point where the stiffness test opened a stiff span (see [`Method::Auto`]).
-//! Both phases share the run's state (`Run`): output, events, dense output and statistics
-//! continue across the switch, and RODAS starts from the explicit method's last `f(t, y)`.
+//! The phases of a run: one method from start to end, or `auto`'s explicit phases and RODAS
+//! phases in turn: RODAS from the point where the stiffness test opened a stiff span, the
+//! explicit method again from where RODAS finds the stiff stretch over (`rodas/handback.rs`;
+//! see [`Method::Auto`]). The phases share the run's state (`Run`): output, events, dense
+//! output and statistics continue across each switch, and each method starts from the other's
+//! last `f(t, y)`.
 //!
 //! In `auto`'s DOPRI5 phase the stiffness test is sharpened by [`Probed`]: where the system
 //! has an exact Jacobian, every [`PROBE_EVERY`]-th accepted step (and every step while a probe
@@ -64,45 +66,52 @@ impl<S: System + ?Sized> Run<'_, S> {
         let h = self.begin(&mut m)?;
         match self.integrate(&mut m, M::controller(control), h, false, interrupt) {
             Phase::Done(outcome) => outcome,
-            Phase::Stiff { .. } => unreachable!("no switch was asked for"),
+            Phase::Stiff { .. } | Phase::NonStiff { .. } => {
+                unreachable!("no switch was asked for")
+            }
         }
     }
 
     /// `method = auto` at DOPRI5's tolerances: the explicit method `m` until the stiffness test
-    /// opens a stiff span, then RODAS from there to the end (see [`Method::Auto`]). Each phase
-    /// uses its own method's reference step-control parameters.
+    /// opens a stiff span, then RODAS from there until the stiff stretch ends (`rodas/handback.rs`),
+    /// then `m` again, and so on to the end (see [`Method::Auto`]). Each phase uses its own
+    /// method's reference step-control parameters, with a fresh controller.
     pub(super) fn auto<M: Stepper>(
         &mut self,
         m: &mut M,
         interrupt: Interrupt<'_>,
     ) -> Result<Status, Failure> {
         let opts = self.opts;
-        let h = self.begin(m)?;
+        let mut h = self.begin(m)?;
         let explicit = opts.with_step_control_of(M::METHOD);
         let switch = opts.stiffness_interval > 0;
         let n = self.sys.dim();
         let mut probed = Probed::around(std::mem::replace(m, M::new(n)), n);
-        let phase = self.integrate(
-            &mut probed,
-            M::controller(&explicit),
-            h,
-            switch,
-            &mut *interrupt,
-        );
-        *m = probed.inner;
-        let h = match phase {
-            Phase::Done(outcome) => return outcome,
-            Phase::Stiff { h } => h,
-        };
         let mut rodas = Rodas::new(n);
-        // The explicit method's f at the current point is RODAS's first f0: no evaluation.
-        rodas.f0_mut().copy_from_slice(m.f0());
-        self.rodas_to_end(&mut rodas, h, interrupt)
+        let outcome = loop {
+            let ctrl = M::controller(&explicit);
+            let h_explicit = match self.integrate(&mut probed, ctrl, h, switch, &mut *interrupt) {
+                Phase::Done(outcome) => break outcome,
+                Phase::Stiff { h } => h,
+                Phase::NonStiff { .. } => unreachable!("an explicit method does not hand back"),
+            };
+            // The explicit method's f at the current point is RODAS's first f0: no evaluation;
+            // its Jacobian is evaluated afresh.
+            rodas.f0_mut().copy_from_slice(probed.f0());
+            rodas.restart();
+            match self.rodas_phase(&mut rodas, &mut probed, h_explicit, &mut *interrupt) {
+                Ok(h_next) => h = h_next,
+                Err(outcome) => break outcome,
+            }
+        };
+        *m = probed.inner;
+        outcome
     }
 
     /// `method = auto` at DOP853's tolerances: DOP853, handing over to RODAS at the opening of
     /// a stiff span only where a trial RODAS step [`HANDOVER_STEP_RATIO`] times DOP853's step
-    /// passes (see the module docs); else DOP853 goes on through the span.
+    /// passes (see the module docs), else DOP853 goes on through the span; RODAS hands the run
+    /// back to DOP853 where the stiff stretch ends, as in [`Run::auto`].
     ///
     /// Continuing DOP853 after a declined handover gives it a fresh controller: `dop853.f`'s
     /// step control has `beta = 0` (no memory of earlier errors) and the last step was
@@ -117,14 +126,18 @@ impl<S: System + ?Sized> Run<'_, S> {
         let mut rodas = Rodas::new(n);
         loop {
             let ctrl = Dop853::controller(&explicit);
-            match self.integrate(&mut m, ctrl, h, switch, &mut *interrupt) {
+            let h_explicit = match self.integrate(&mut m, ctrl, h, switch, &mut *interrupt) {
                 Phase::Done(outcome) => return outcome,
-                Phase::Stiff { h: h_explicit } => {
-                    if let Some(h_stiff) = self.rodas_pays(&mut rodas, m.f0(), h_explicit) {
-                        return self.rodas_to_end(&mut rodas, h_stiff, interrupt);
-                    }
-                    h = h_explicit;
-                }
+                Phase::Stiff { h } => h,
+                Phase::NonStiff { .. } => unreachable!("an explicit method does not hand back"),
+            };
+            let Some(h_stiff) = self.rodas_pays(&mut rodas, m.f0(), h_explicit) else {
+                h = h_explicit;
+                continue;
+            };
+            match self.rodas_phase(&mut rodas, &mut m, h_stiff, &mut *interrupt) {
+                Ok(h_next) => h = h_next,
+                Err(outcome) => return outcome,
             }
         }
     }
@@ -149,19 +162,38 @@ impl<S: System + ?Sized> Run<'_, S> {
         (err <= 1.0).then_some(h)
     }
 
-    /// RODAS from the current point to the end with first step `h`, `rodas` holding `f` at the
-    /// current point (and possibly its Jacobian); the switch is recorded in the statistics.
-    fn rodas_to_end(
+    /// RODAS from the current point with first step `h`, `rodas` holding `f` at the current
+    /// point (and possibly its Jacobian), taking over from the explicit method `m`: to the end
+    /// (`Err` with the run's outcome) or, when `m`'s stiffness test is on and the tolerances are
+    /// at most [`super::method::AUTO_HANDBACK_RTOL`], until RODAS hands the run back
+    /// (`rodas/handback.rs`): then `Ok` with the next step, `m` holding `f` at the current
+    /// point. The explicit method's stiff span ends here (its steps are no longer limited by
+    /// stability); the first switch and every handback are recorded in the statistics.
+    fn rodas_phase<M: Stepper>(
         &mut self,
         rodas: &mut Rodas,
+        m: &mut M,
         h: f64,
         interrupt: Interrupt<'_>,
-    ) -> Result<Status, Failure> {
-        self.stats.switched_at = Some(self.t);
+    ) -> Result<f64, Result<Status, Failure>> {
+        self.stats.switched_at.get_or_insert(self.t);
+        self.spans.close();
+        let hand_back =
+            self.opts.stiffness_interval > 0 && Method::auto_hands_back(&self.opts.rtol);
+        match M::STIFF_LIMIT {
+            Some(limit) if hand_back => rodas.watch(limit),
+            _ => rodas.unwatch(),
+        }
         let stiff = self.opts.with_step_control_of(Method::Rodas);
         match self.integrate(rodas, Rodas::controller(&stiff), h, false, interrupt) {
-            Phase::Done(outcome) => outcome,
-            Phase::Stiff { .. } => unreachable!("no switch was asked for"),
+            Phase::Done(outcome) => Err(outcome),
+            Phase::NonStiff { h } => {
+                self.stats.n_handbacks += 1;
+                let f0 = rodas.f0_at(self.sys, self.t, &self.y, &mut self.stats);
+                m.f0_mut().copy_from_slice(f0);
+                Ok(h)
+            }
+            Phase::Stiff { .. } => unreachable!("RODAS does not test for stiffness"),
         }
     }
 }

@@ -72,6 +72,13 @@ pub(crate) trait Stepper {
         stats: &mut Stats,
     ) -> Option<f64>;
 
+    /// In `auto`'s stiff phase: whether the stiff method has found the problem no longer stiff
+    /// for the explicit method it took over from (RODAS's watch, `rodas/handback.rs`), so that
+    /// the driver hands the run back after this step. Default: never.
+    fn hands_back(&self) -> bool {
+        false
+    }
+
     /// The solution at `t + h` of the last attempt.
     fn y_new(&self) -> &[f64];
 

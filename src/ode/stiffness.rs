@@ -141,10 +141,23 @@ const POWER_ITERATIONS: usize = 4;
 /// half of its steps are beyond 3.25 while the secant test stays silent for 3.4 s. The tangent
 /// sees the slope at the step's end. Returns `None` if `v` is zero or not finite.
 pub fn tangent_h_lambda(h: f64, jac: &[f64], v: &mut [f64], w: &mut [f64]) -> Option<f64> {
+    dominant_modulus(jac, v, w, POWER_ITERATIONS).map(|rho| h.abs() * rho)
+}
+
+/// `|J v| / |v|` after `iterations` power iterations with `jac` (row-major `n x n`) from `v`
+/// (overwritten with the last iterate, `|J v_prev| / |v_prev|` long; `w` is scratch of the same
+/// length): an estimate of the spectral radius of `J` from below, which converges as
+/// `|lambda_2 / lambda_1|^k` where one eigenvalue dominates. `None` if `v` is zero or not finite.
+pub fn dominant_modulus(
+    jac: &[f64],
+    v: &mut [f64],
+    w: &mut [f64],
+    iterations: usize,
+) -> Option<f64> {
     let n = v.len();
     let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
     let mut rho = 0.0;
-    for _ in 0..POWER_ITERATIONS {
+    for _ in 0..iterations {
         let nv = norm(v);
         if !(nv > 0.0 && nv.is_finite()) {
             return None;
@@ -155,5 +168,5 @@ pub fn tangent_h_lambda(h: f64, jac: &[f64], v: &mut [f64], w: &mut [f64]) -> Op
         rho = norm(w);
         v.copy_from_slice(w);
     }
-    rho.is_finite().then_some(h.abs() * rho)
+    rho.is_finite().then_some(rho)
 }

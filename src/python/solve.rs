@@ -357,6 +357,7 @@ fn solution_dict(
     stats.set_item(intern!(py, "stiff_spans"), &sol.stiff_spans)?;
     stats.set_item(intern!(py, "method"), s.method.name())?;
     stats.set_item(intern!(py, "switched_at"), s.switched_at)?;
+    stats.set_item(intern!(py, "n_handbacks"), s.n_handbacks)?;
     d.set_item(intern!(py, "stats"), stats)?;
     match sol.outcome {
         Ok(Status::Finished) => {

@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use stickslip::model::Params;
-use stickslip::ode::{self, Event, InputError, Options, Output, Solution, System};
+use stickslip::ode::{self, Event, InputError, Method, Options, Output, Solution, System};
 
 /// The paper's Fig. 11 case: `m = 0.1`, `kappa = 0.35` (both oscillators), `v_dr = 0.01`; long
 /// stick phases, stiff for an explicit method with the `tanh` friction.
@@ -250,6 +250,17 @@ pub fn fixed_step_options(h: f64) -> Options {
         max_factor: 1.0,
         max_steps: 10_000_000,
         stiffness_interval: 0,
+        ..Options::default()
+    }
+}
+
+/// Options for `method` with scalar tolerances and room for 2 million steps.
+pub fn method_options(method: Method, rtol: f64, atol: f64) -> Options {
+    Options {
+        method,
+        rtol: vec![rtol],
+        atol: vec![atol],
+        max_steps: 2_000_000,
         ..Options::default()
     }
 }

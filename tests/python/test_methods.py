@@ -279,7 +279,10 @@ def test_the_warning_can_be_silenced_and_stiff_methods_do_not_warn() -> None:
     auto = simulate(FIG11, (0.0, 2.0), method="auto")
     assert auto.stats.method == "dopri5" and auto.stats.switched_at is not None
     assert 0.0 < auto.stats.switched_at < 0.1
-    assert auto.stats.n_stiff_steps == 15  # the steps that opened the span
+    # The steps that opened a span, 15 each time DOPRI5 handed over to RODAS: once at the start
+    # and once after each of RODAS's handbacks but possibly the last.
+    k = auto.stats.n_handbacks
+    assert auto.stats.n_stiff_steps in (15 * k, 15 * (k + 1))
     assert auto.njev > 0
     # A non-stiff run has no spans.
     calm = simulate(FIG5, SPAN)
@@ -291,5 +294,10 @@ def test_auto_on_the_fig11_case_costs_what_rodas_costs(references: dict[str, np.
     rodas = simulate(FIG11, SPAN, method="rodas", max_steps=10**7)
     print(f"auto: {auto.stats}")
     assert auto.stats.switched_at is not None
+    # At the default rtol (1e-6) RODAS hands the slip phases back to DOPRI5, whose evaluations
+    # are far cheaper than RODAS's (no Jacobian, no LU): about as many evaluations, fewer
+    # Jacobians.
+    assert auto.stats.n_handbacks > 0
+    assert auto.njev < 0.8 * rodas.njev
     assert auto.nfev < 1.2 * rodas.nfev
     assert position_error(auto, references["fig11"]) < 1e-5

@@ -181,8 +181,9 @@ def test_stats(default_run: Solution) -> None:
         "stiff_spans",
         "method",
         "switched_at",
+        "n_handbacks",
     ]
-    assert stats.method == "dopri5" and stats.switched_at is None
+    assert stats.method == "dopri5" and stats.switched_at is None and stats.n_handbacks == 0
     assert (stats.n_jac, stats.n_lu, stats.n_stiff_steps, stats.stiff_spans) == (0, 0, 0, ())
     for name in ("n_rhs", "n_steps", "n_accepted", "n_rejected", "n_stiff", "n_switches"):
         value = getattr(stats, name)

@@ -15,6 +15,7 @@
 
 pub mod controller;
 pub mod dense;
+mod handback;
 pub mod jacobian;
 pub mod linalg;
 pub mod step;
@@ -22,6 +23,7 @@ pub mod tableau;
 
 use self::controller::PredictiveController;
 use self::dense::RodasSegment;
+use self::handback::Handback;
 use self::jacobian::JacobianWork;
 use self::step::{rodas_step, RodasWork};
 use self::tableau::RODAS;
@@ -57,6 +59,42 @@ pub(crate) struct Rodas {
     f_new: Vec<f64>,
     /// Whether `f_new` belongs to the last attempt.
     f_new_valid: bool,
+    /// In `auto`'s stiff phase, the watch for the end of the stiff stretch (`handback.rs`).
+    handback: Option<Handback>,
+}
+
+impl Rodas {
+    /// From now on (until [`Rodas::unwatch`]), watch each accepted step for the end of a stiff
+    /// stretch, for an explicit method with stability limit `limit` (`handback.rs`); the count
+    /// starts afresh.
+    pub(crate) fn watch(&mut self, limit: f64) {
+        let n = self.work.f0.len();
+        self.handback
+            .get_or_insert_with(|| Handback::new(limit, n))
+            .reset();
+    }
+
+    /// No watch for the end of a stiff stretch: RODAS goes on to the end.
+    pub(crate) fn unwatch(&mut self) {
+        self.handback = None;
+    }
+
+    /// `f` at the current point `(t, y)`, evaluated here if the method does not have it (the
+    /// explicit method continues from it when RODAS hands the run back).
+    pub(crate) fn f0_at<S: System + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &[f64],
+        stats: &mut Stats,
+    ) -> &[f64] {
+        if !self.f0_valid {
+            sys.rhs(t, y, &mut self.work.f0);
+            stats.n_rhs += 1;
+            self.f0_valid = true;
+        }
+        &self.work.f0
+    }
 }
 
 impl Stepper for Rodas {
@@ -79,6 +117,7 @@ impl Stepper for Rodas {
             seg_valid: false,
             f_new: vec![0.0; n],
             f_new_valid: false,
+            handback: None,
         }
     }
 
@@ -143,12 +182,21 @@ impl Stepper for Rodas {
         &mut self,
         _sys: &S,
         _t: f64,
-        _h: f64,
+        h: f64,
         _want_h_lambda: bool,
         _stats: &mut Stats,
     ) -> Option<f64> {
+        // `work.jac` is the accepted step's (evaluated at its start, dropped by `advance`).
+        if let (Some(hb), true) = (self.handback.as_mut(), self.jac_valid) {
+            hb.observe(h, &self.work.jac);
+        }
         // L-stable: no stability limit, nothing to test.
         None
+    }
+
+    #[inline]
+    fn hands_back(&self) -> bool {
+        self.handback.as_ref().is_some_and(Handback::due)
     }
 
     #[inline]
