@@ -73,9 +73,9 @@ impl<S: System + ?Sized> Run<'_, S> {
     }
 
     /// `method = auto` at DOPRI5's tolerances: the explicit method `m` until the stiffness test
-    /// opens a stiff span, then RODAS from there until the stiff stretch ends (`rodas/handback.rs`),
-    /// then `m` again, and so on to the end (see [`Method::Auto`]). Each phase uses its own
-    /// method's reference step-control parameters, with a fresh controller.
+    /// opens a stiff span, then RODAS from there until the stiff stretch ends
+    /// (`rodas/handback.rs`), then `m` again, and so on to the end (see [`Method::Auto`]). Each
+    /// phase uses its own method's reference step-control parameters, with a fresh controller.
     pub(super) fn auto<M: Stepper>(
         &mut self,
         m: &mut M,
