@@ -131,7 +131,12 @@ fn tension<T: Real>(kp: f64, cp: f64, dx: T, dx_dot: T) -> T {
 
 /// Spring force, bob position and repelling force of one pendulum hanging from a block at `x`,
 /// given `(sin phi, cos phi)` of its angle.
-#[inline]
+///
+/// Inline always, as [`bob`](super::rhs) and [`friction`]: the `f64` right-hand side inlines
+/// them anyway, but on the dual numbers of the stiff method's Jacobian the compiler kept them
+/// as calls passing `Dual` values through memory (RODAS on Fig. 11, rtol 1e-8, A/B 4x best of
+/// 5: 39.1-39.3 -> 38.1-38.2 ms, 2026-12-23).
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pendulum<T: Real>(
     x: T,
@@ -209,7 +214,7 @@ pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) ->
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
 /// The step is decided on the value of `N`, so at `N = 0` exactly (where Eq. (2) gives 0) the
 /// derivative returned is the one of the contact-lost side, zero.
-#[inline]
+#[inline(always)]
 fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, inv_eps: f64) -> T {
     if n.value() > 0.0 {
         kinetic_friction(n * (v_rel * inv_eps).tanh(), v_rel.abs(), mu_st, delta)

@@ -156,7 +156,7 @@ pub fn rhs_given_blocks<T: Real>(
 
 /// Radial and angular accelerations `(dx'', phi'')` of a spring pendulum whose pivot (the block)
 /// accelerates horizontally with `x_dd`, from the bob equations of Eq. (1).
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn bob<T: Real>(
     x_dd: T,
