@@ -36,12 +36,13 @@ pub const AUTO_DOP853_RTOL: f64 = 1e-9;
 /// explicit method where the stiff stretch ends (`rodas/handback.rs`); above it RODAS goes on
 /// to the end once it has taken over.
 ///
-/// At looser tolerances the explicit method is slow to find the next stiff stretch (Hairer's
-/// secant estimate misses stick phases there, see `stiffness.rs`), and the stability-limited
-/// steps it takes meanwhile cost more than the handback saves. Measured on the Fig. 11 case
-/// and four variants (`v_dr` 0.01 to 0.05, `m`, `kappa` varied), A/B against the one-way
-/// switch, 2026-12-23: 1.1 to 28 times slower at `rtol = 1e-4`, between 0.6 and 1.7 times at
-/// `1e-5` and `3e-6`, 1.0 to 1.25 times faster at `1e-6` and 1.1 to 1.45 times at `1e-8`.
+/// At looser tolerances the explicit method is often slow to find the next stiff stretch
+/// (Hairer's secant estimate misses stick phases there, see `stiffness.rs`), and the
+/// stability-limited steps it takes meanwhile can cost more than the handback saves. Measured
+/// on the Fig. 11 case and four variants (`v_dr` 0.01 to 0.05, `m`, `kappa` varied), A/B
+/// against the one-way switch, best of 3-5, 2026-12-23: anywhere between 0.62 and 1.98 times
+/// as fast at `rtol` 1e-4 to 3e-6, 1.0 to 1.37 times as fast at `1e-6` and 1.17 to 1.48 times
+/// at `1e-8`.
 pub const AUTO_HANDBACK_RTOL: f64 = 1e-6;
 
 /// An integration method.

@@ -177,7 +177,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         interrupt: Interrupt<'_>,
     ) -> Result<f64, Result<Status, Failure>> {
         self.stats.switched_at.get_or_insert(self.t);
-        self.spans.close();
+        self.spans.close_at_handover();
         let hand_back =
             self.opts.stiffness_interval > 0 && Method::auto_hands_back(&self.opts.rtol);
         match M::STIFF_LIMIT {

@@ -111,6 +111,16 @@ impl StiffSpans {
         self.positive = 0;
     }
 
+    /// Closes the open span, if any, where a stiff method takes over: the explicit method's
+    /// next span, when the run is handed back to it, is a span of its own, however few steps
+    /// it took in between (the steps of the stiff method are not observed, so by the count of
+    /// observed steps the next span would otherwise continue this one, and the continued span
+    /// would not report its opening: `auto` would not hand over again).
+    pub fn close_at_handover(&mut self) {
+        self.close();
+        self.closed_at_step = None;
+    }
+
     /// Whether a span is open.
     pub fn is_open(&self) -> bool {
         self.open.is_some()
@@ -129,5 +139,50 @@ impl StiffSpans {
     /// The closed spans, consuming the bookkeeping (call [`StiffSpans::close`] first).
     pub fn into_spans(self) -> Vec<(f64, f64)> {
         self.spans
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StiffSpans;
+    use crate::ode::stiffness::{NONSTIFF_RUN, STIFF_RUN};
+
+    /// Observes `n` steps of length 1 from `*t`, all stiff or all not; returns whether one of
+    /// them opened a span.
+    fn steps(spans: &mut StiffSpans, t: &mut f64, n: u32, stiff: bool) -> bool {
+        let mut opened = false;
+        for _ in 0..n {
+            opened |= spans.observe(*t, *t + 1.0, stiff);
+            *t += 1.0;
+        }
+        opened
+    }
+
+    #[test]
+    fn a_span_reopened_within_the_hysteresis_continues_the_last_one() {
+        let (mut spans, mut t) = (StiffSpans::default(), 0.0);
+        assert!(steps(&mut spans, &mut t, STIFF_RUN, true));
+        assert!(!steps(&mut spans, &mut t, NONSTIFF_RUN, false));
+        assert!(!spans.is_open());
+        // Stiff again right away: the same span goes on, and no opening is reported.
+        assert!(!steps(&mut spans, &mut t, STIFF_RUN, true));
+        assert!(spans.is_open());
+        spans.close();
+        assert_eq!(spans.spans(), &[(0.0, 36.0)]);
+    }
+
+    #[test]
+    fn after_a_handover_the_next_span_is_new_and_reports_its_opening() {
+        let (mut spans, mut t) = (StiffSpans::default(), 0.0);
+        assert!(steps(&mut spans, &mut t, STIFF_RUN, true));
+        // The stiff method takes over at t = 15 and hands back at t = 100, after which the
+        // explicit method meets the next stiff stretch within a few steps.
+        spans.close_at_handover();
+        t = 100.0;
+        assert!(!steps(&mut spans, &mut t, 2, false));
+        assert!(steps(&mut spans, &mut t, STIFF_RUN, true));
+        spans.close();
+        assert_eq!(spans.spans(), &[(0.0, 15.0), (102.0, 117.0)]);
+        assert_eq!(spans.n_stiff_steps(), 2 * u64::from(STIFF_RUN));
     }
 }
