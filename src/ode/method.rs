@@ -36,13 +36,13 @@ pub const AUTO_DOP853_RTOL: f64 = 1e-9;
 /// explicit method where the stiff stretch ends (`rodas/handback.rs`); above it RODAS goes on
 /// to the end once it has taken over.
 ///
-/// At looser tolerances the explicit method is often slow to find the next stiff stretch
-/// (Hairer's secant estimate misses stick phases there, see `stiffness.rs`), and the
-/// stability-limited steps it takes meanwhile can cost more than the handback saves. Measured
-/// on the Fig. 11 case and four variants (`v_dr` 0.01 to 0.05, `m`, `kappa` varied), A/B
-/// against the one-way switch, best of 3-5, 2026-12-23: anywhere between 0.62 and 1.98 times
-/// as fast at `rtol` 1e-4 to 3e-6, 1.0 to 1.37 times as fast at `1e-6` and 1.17 to 1.48 times
-/// at `1e-8`.
+/// At looser tolerances RODAS's order costs less against the explicit method's, the slip
+/// phases take few steps, and each return to RODAS costs the 15 stability-limited steps that
+/// open a stiff span, so the handback no longer pays. Measured on the Fig. 11 case and four
+/// variants (`v_dr` 0.01 to 0.05, `m`, `kappa` varied), A/B against the one-way switch (best
+/// of 3 x 15 runs, 2026-12-23): 0.89 to 1.01 times as fast at `rtol` 1e-3 to 3e-5, 0.94 to
+/// 1.27 at `1e-5`, 1.02 to 1.27 at `3e-6`; 1.0 to 1.37 at `1e-6` and 1.17 to 1.48 at `1e-8`
+/// (best of 3).
 pub const AUTO_HANDBACK_RTOL: f64 = 1e-6;
 
 /// An integration method.
