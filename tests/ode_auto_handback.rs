@@ -64,8 +64,8 @@ fn auto_hands_the_fig11_slip_phases_back_and_stays_accurate() {
 
 #[test]
 fn auto_keeps_rodas_to_the_end_at_loose_tolerances() {
-    // At rtol 1e-4 the explicit method would be slow to see the next stick phase
-    // (`AUTO_HANDBACK_RTOL`): one switch, no handback.
+    // At rtol 1e-4 the handback would not pay (`AUTO_HANDBACK_RTOL`): one switch, no
+    // handback.
     let sys = StickSlip::new(fig11_params()).unwrap();
     let auto = common::run_steps(
         &sys,

@@ -13,8 +13,8 @@
 //!   (the spectral radius of its Jacobian says the explicit method could take steps four times
 //!   longer: `rodas/handback.rs`), since each stick phase of the paper's model is followed by a
 //!   slip phase where RODAS's order 4 costs far more than the explicit method; at looser
-//!   tolerances the explicit method would be slow to see the next stick phase, and the switch
-//!   is one-way ([`AUTO_HANDBACK_RTOL`]). At tight tolerances
+//!   tolerances the slip phases take few steps and each return to RODAS costs the steps that
+//!   open a stiff span, and the switch is one-way ([`AUTO_HANDBACK_RTOL`]). At tight tolerances
 //!   DOP853, since there RODAS's order 4 needs about as many steps as the stability limit costs
 //!   an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the time
 //!   of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000). Only where
