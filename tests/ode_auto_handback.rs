@@ -128,11 +128,7 @@ fn a_problem_that_stops_being_stiff_is_handed_back_once() {
     // After the release the explicit method does the rest: RODAS's Jacobians are those of
     // the stiff stretch only.
     assert!(auto.stats.n_jac < rodas.stats.n_jac, "{}", auto.stats);
-    let (e_auto, e_rodas) = (
-        max_abs_diff(&auto.y, &reference.y),
-        max_abs_diff(&rodas.y, &reference.y),
-    );
-    eprintln!("errors: auto {e_auto:e}, rodas {e_rodas:e}");
+    let e_auto = max_abs_diff(&auto.y, &reference.y);
     assert!(e_auto < 1e-5, "error {e_auto:e}");
 }
 

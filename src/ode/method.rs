@@ -89,19 +89,23 @@ impl Method {
     /// Whether [`Method::Auto`]'s RODAS phases hand back to the explicit method at these
     /// relative tolerances (the smallest one decides; see [`AUTO_HANDBACK_RTOL`]).
     pub fn auto_hands_back(rtol: &[f64]) -> bool {
-        rtol.iter().copied().fold(f64::INFINITY, f64::min) <= AUTO_HANDBACK_RTOL
+        smallest(rtol) <= AUTO_HANDBACK_RTOL
     }
 
     /// The explicit method [`Method::Auto`] runs for the relative tolerances `rtol` (the
     /// smallest one decides, since it drives the step size).
     pub fn auto_explicit(rtol: &[f64]) -> Self {
-        let smallest = rtol.iter().copied().fold(f64::INFINITY, f64::min);
-        if smallest <= AUTO_DOP853_RTOL {
+        if smallest(rtol) <= AUTO_DOP853_RTOL {
             Self::Dop853
         } else {
             Self::Dopri5
         }
     }
+}
+
+/// The smallest relative tolerance: it drives the step size, so it decides `auto`'s choices.
+fn smallest(rtol: &[f64]) -> f64 {
+    rtol.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 impl fmt::Display for Method {

@@ -52,8 +52,10 @@ impl Handback {
         }
     }
 
-    /// A new phase begins: count afresh.
-    pub(crate) fn reset(&mut self) {
+    /// A new phase begins, taking over from an explicit method with stability limit `limit`:
+    /// count afresh.
+    pub(crate) fn restart(&mut self, limit: f64) {
+        self.threshold = limit / HANDBACK_STEP_RATIO;
         self.run = 0;
     }
 
@@ -108,7 +110,13 @@ mod tests {
         assert!(!hb.due());
         hb.observe(1e-3, &soft);
         assert!(hb.due());
-        hb.reset();
+        hb.restart(3.25);
+        assert!(!hb.due());
+        // With a stability limit of 0.1 the same steps (|h| rho = 0.1) no longer count.
+        hb.restart(0.1);
+        for _ in 0..2 * HANDBACK_RUN {
+            hb.observe(1e-3, &soft);
+        }
         assert!(!hb.due());
     }
 

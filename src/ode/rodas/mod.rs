@@ -69,9 +69,11 @@ impl Rodas {
     /// starts afresh.
     pub(crate) fn watch(&mut self, limit: f64) {
         let n = self.work.f0.len();
-        self.handback
-            .get_or_insert_with(|| Handback::new(limit, n))
-            .reset();
+        match self.handback.as_mut() {
+            // The power iterate is kept: the last phase's Jacobian is a good start.
+            Some(hb) => hb.restart(limit),
+            None => self.handback = Some(Handback::new(limit, n)),
+        }
     }
 
     /// No watch for the end of a stiff stretch: RODAS goes on to the end.
@@ -146,12 +148,8 @@ impl Stepper for Rodas {
         tol: &Tolerances,
         stats: &mut Stats,
     ) -> f64 {
+        self.f0_at(sys, t, y, stats);
         let w = &mut self.work;
-        if !self.f0_valid {
-            sys.rhs(t, y, &mut w.f0);
-            stats.n_rhs += 1;
-            self.f0_valid = true;
-        }
         if !self.jac_valid {
             let jw = &mut self.jac_work;
             jacobian::evaluate(sys, t, y, &w.f0, &mut w.jac, &mut w.fx, jw, stats);
