@@ -59,6 +59,17 @@ fn chained(states: &[[f64; N_STATES]], mut eval: impl FnMut(&[f64], &mut [f64]))
     black_box(&d);
 }
 
+/// One evaluation as a call that the compiler may not inline into the timing loops. Inlined
+/// there, the evaluation and the loop's own work (the chaining, the stores) overlap in ways
+/// that depend on the compiler's choices: when `StickSlip::rhs` became inlinable across crates
+/// the chained figure fell from 61 to 45 ns while the free one rose from 51 to 56 ns, with the
+/// run itself 3 % faster. As a call, each evaluation is timed whole; a run that inlines its
+/// evaluations pays at most this for them, so the overhead figures are upper bounds.
+#[inline(never)]
+fn called_rhs(sys: &StickSlip, y: &[f64], d: &mut [f64]) {
+    sys.rhs(0.0, y, d);
+}
+
 fn main() {
     // `cargo test --benches` runs bench targets without `--bench`: do nothing there.
     if !std::env::args().any(|a| a == "--bench") {
@@ -121,11 +132,11 @@ fn main() {
         let mut d = [0.0; N_STATES];
         let t_rhs = best(reps, || {
             for y in black_box(&states) {
-                sys.rhs(0.0, y, &mut d);
+                called_rhs(&sys, y, &mut d);
                 black_box(&d);
             }
         });
-        let t_chained = best(reps, || chained(&states, |y, d| sys.rhs(0.0, y, d)));
+        let t_chained = best(reps, || chained(&states, |y, d| called_rhs(&sys, y, d)));
         let t_chain = best(reps, || chained(&states, |y, d| d.copy_from_slice(y)));
         let n = states.len() as f64;
         let t_eval = t_chained - t_chain;

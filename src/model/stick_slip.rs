@@ -62,6 +62,7 @@ impl System for StickSlip {
         N_STATES
     }
 
+    #[inline]
     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
         // The model is autonomous: the belt moves at constant speed.
         rhs_with(&self.params, &self.inv, y, dydt);
@@ -78,6 +79,7 @@ impl System for StickSlip {
 
     /// The normal forces with their time derivatives, so that the integrator can screen each
     /// step for a contact change from its ends ([`normal_forces_with_rates`]).
+    #[inline]
     fn switches_with_rates(
         &self,
         _t: f64,
@@ -111,10 +113,12 @@ impl System for StickSlip {
 
     /// No step may carry a bob more than [`APPROACH_FRACTION`] of the way to its repelling
     /// body ([`bob_step_limit`]).
+    #[inline]
     fn max_step_hint(&self, _t: f64, y: &[f64], h: f64) -> f64 {
         bob_step_limit(&self.params, y, h)
     }
 
+    #[inline]
     fn check_state(&self, _t: f64, y: &[f64]) -> Result<(), String> {
         admissible(&self.params, y)
     }
@@ -136,6 +140,7 @@ pub const APPROACH_FRACTION: f64 = 0.5;
 /// (triangle inequalities), so a step with `speed |h| <= APPROACH_FRACTION |D - rho|` is safe.
 /// Only a receding or passing bob is not limited, so that a state blowing up away from the
 /// body ends in its overflow instead of crawling towards it.
+#[inline]
 pub fn bob_step_limit(p: &Params, y: &[f64], h: f64) -> f64 {
     let bobs = [
         (p.kappa1, X1, PHI1, DX1, p.l10, p.L1),
@@ -173,6 +178,7 @@ pub fn bob_step_limit(p: &Params, y: &[f64], h: f64) -> f64 {
 /// Whether `y` is a state where Eq. (1)-(5) are defined, whatever the friction law: finite, both
 /// pendulum springs of non-zero length, and no bob on its repelling body. `Err` describes the
 /// singularity (the time is not repeated: the integrator's failure message states it).
+#[inline]
 pub fn admissible(p: &Params, y: &[f64]) -> Result<(), String> {
     // Non-finite values first: every comparison below would be false for NaN. (A branch-free
     // test first, since this runs after every step; the search only on failure.)

@@ -79,8 +79,15 @@ impl PiController {
 
     /// Judges a step of size `h` whose error norm is `err`.
     ///
+    /// The factor is formed with `dopri5.f`'s operations in its order (two `pow` calls and
+    /// three divisions): in a stability-limited stretch the steps sit at the edge of
+    /// `err = 1`, and the same factor as one logarithm and one exponential (2 % faster on a
+    /// Fig. 5 run) differed in its last bits and changed the accept/reject decisions there
+    /// (`test_reference_integrators.py`, the stiff stick phase).
+    ///
     /// A non-finite `err` (the step produced NaN or infinity) is rejected with the largest
     /// allowed reduction, so that the driver can retreat from a region where `f` blows up.
+    #[inline]
     pub fn decide(&mut self, err: f64, h: f64) -> Decision {
         if !err.is_finite() {
             self.rejected = true;

@@ -45,6 +45,7 @@ impl StepWork {
 /// as by the reference code and step counts can be compared with it. A fixed number of terms
 /// per stage leaves loops without branches or bounds checks, which the compiler unrolls and
 /// vectorises; the FSAL row skips its zero weight `b_2` as `dopri5.f` does.
+#[inline]
 pub fn rk_step<S: System + ?Sized>(
     sys: &S,
     tab: &Tableau,
@@ -154,6 +155,7 @@ impl Tolerances {
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
 /// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the scaled errors
 /// `h sum_j e_j k_j[i] / sk_i`.
+#[inline]
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
     let StepWork { k, y_new, err, .. } = work;
@@ -181,7 +183,10 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &T
         return f64::INFINITY;
     }
     // The scaled errors first, in a loop the compiler vectorises (divisions included), then
-    // their squares summed in component order as dopri5.f sums them.
+    // their squares summed in component order as dopri5.f sums them: in a stability-limited
+    // stretch the steps sit at the edge of err = 1, and a sum in another order (four partial
+    // sums, 0.3 % faster) changed the accept/reject decisions there (test_reference_integrators
+    // in a stiff stick phase).
     for i in 0..n {
         let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
         err[i] = h * err[i] / sk;
