@@ -1,6 +1,7 @@
-//! `method = auto` at DOP853's tolerances (`rtol <= 1e-9`) hands a stiff run over to RODAS only
-//! where RODAS's step at the tolerance is many times DOP853's stability-limited one (the trial
-//! step of `phases.rs`, `auto_tight`); a moderately stiff run stays DOP853, step for step.
+//! `method = auto` at DOP853's tolerances (`rtol <= 1e-9`) hands a stiff run over to Rodas5P only
+//! where Rodas5P's step at the tolerance is several times DOP853's stability-limited one (the
+//! trial step of `phases.rs`, `auto_tight`); a run without stiffness stays DOP853, step for
+//! step.
 //!
 //! The oracle is the exact solution of the Prothero-Robinson problem (HNW II, Sec. IV.15),
 //! `y' = -lambda (y - cos t) - sin t`, `y = cos t + (y0 - 1) exp(-lambda t)`: a smooth solution
@@ -60,43 +61,47 @@ fn auto_at_a_tight_tolerance_hands_extreme_stiffness_over_to_rodas() {
 }
 
 #[test]
-fn auto_at_a_tight_tolerance_keeps_dop853_through_moderate_stiffness() {
-    // lambda = 1e5: DOP853 is held at h = 6e-5 in stretches (236 000 steps), RODAS needs
-    // 71 000 steps at rtol = 1e-10, 3.3 times longer ones: fewer than the handover asks for
-    // (on the paper's model a RODAS step costs about 2.4 DOP853 steps), so the trial steps of
-    // ten times DOP853's fail and the run stays DOP853, with the same steps, values, stiff
-    // spans and stiffness detections as DOP853 alone, plus the work of the trials.
+fn auto_at_a_tight_tolerance_hands_moderate_stiffness_over_to_rodas5p() {
+    // lambda = 1e5: DOP853 is held at h = 6e-5 in stretches (236 000 steps, 2.8 million
+    // evaluations). With RODAS's order 4 the trial of four times DOP853's step failed here and
+    // the run stayed DOP853; Rodas5P's passes (its steps at rtol 1e-10 are far longer), and the
+    // run costs a sixth of DOP853's evaluations, Jacobians included, at the same accuracy.
     let sys = ProtheroRobinson { lambda: 1e5 };
     let auto = run_steps(&sys, SPAN, &[Y0], &opts(Method::Auto, 1_000_000));
     let dop853 = run_steps(&sys, SPAN, &[Y0], &opts(Method::Dop853, 1_000_000));
     eprintln!("auto: {}\ndop853: {}", auto.stats, dop853.stats);
     assert_eq!(auto.outcome, Ok(Status::Finished));
+    assert!(dop853.stats.n_stiff_steps > 0, "{}", dop853.stats);
+    assert!(auto.stats.switched_at.is_some(), "{}", auto.stats);
+    // A Jacobian of this problem costs two evaluations (finite differences, counted in
+    // n_rhs); a Rodas5P step 7 evaluations, 1 LU and 8 solves of size 1.
+    assert!(
+        6 * auto.stats.n_rhs < dop853.stats.n_rhs,
+        "auto {} against dop853 {}",
+        auto.stats,
+        dop853.stats
+    );
+    for sol in [&auto, &dop853] {
+        let err = (0..sol.t.len())
+            .map(|i| (sol.y_at(i)[0] - sys.exact(Y0, sol.t[i])).abs())
+            .fold(0.0, f64::max);
+        eprintln!("max error against the exact solution: {err:.1e}");
+        assert!(err < 1e-8, "max error {err:e}");
+    }
+}
+
+#[test]
+fn auto_at_a_tight_tolerance_is_dop853_where_nothing_is_stiff() {
+    // lambda = 5e4: DOP853's steps at rtol 1e-10 stay within its stability limit (no stiff
+    // span): auto makes no trial and is DOP853 step for step.
+    let sys = ProtheroRobinson { lambda: 5e4 };
+    let auto = run_steps(&sys, SPAN, &[Y0], &opts(Method::Auto, 1_000_000));
+    let dop853 = run_steps(&sys, SPAN, &[Y0], &opts(Method::Dop853, 1_000_000));
+    assert_eq!(auto.outcome, Ok(Status::Finished));
+    assert!(dop853.stiff_spans.is_empty());
     assert_eq!(auto.stats.switched_at, None);
-    assert!(dop853.stats.n_stiff_steps > 0);
-    assert!(auto.stats.n_jac > 0, "no trial was made");
+    assert_eq!(auto.stats.n_jac, 0);
     assert_eq!(auto.t, dop853.t);
     assert_eq!(auto.y, dop853.y);
-    assert_eq!(auto.stiff_spans, dop853.stiff_spans);
-    // And the same detections by Hairer's test.
-    assert_eq!(
-        (auto.stats.n_stiff, auto.stats.stiff_at),
-        (dop853.stats.n_stiff, dop853.stats.stiff_at)
-    );
-    assert_eq!(
-        (
-            auto.stats.n_steps,
-            auto.stats.n_accepted,
-            auto.stats.n_rejected
-        ),
-        (
-            dop853.stats.n_steps,
-            dop853.stats.n_accepted,
-            dop853.stats.n_rejected
-        )
-    );
-    // Each trial costs one RODAS attempt: five evaluations, one Jacobian, one LU.
-    assert_eq!(auto.stats.n_rhs, dop853.stats.n_rhs + 5 * auto.stats.n_jac);
-    assert_eq!(auto.stats.n_lu, auto.stats.n_jac);
-    let err = (auto.y[auto.y.len() - 1] - sys.exact(Y0, SPAN.1)).abs();
-    assert!(err < 1e-8, "error at the end {err:e}");
+    assert_eq!(auto.stats.n_rhs, dop853.stats.n_rhs);
 }

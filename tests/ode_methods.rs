@@ -7,7 +7,7 @@ mod common;
 
 use std::f64::consts::{PI, SQRT_2};
 
-use common::{max_abs_diff, run, run_steps, Oscillator, StiffLinear};
+use common::{max_abs_diff, reference_options, run, run_steps, Oscillator, StiffLinear};
 use stickslip::ode::{
     DenseKind, DenseOutput, Direction, Event, FailureKind, Method, Options, Output, Solution,
     Status, System,
@@ -16,12 +16,7 @@ use stickslip::ode::{
 const METHODS: [Method; 3] = [Method::Dopri5, Method::Dop853, Method::Rodas];
 
 fn opts(method: Method, tol: f64) -> Options {
-    Options {
-        rtol: vec![tol],
-        atol: vec![tol],
-        max_steps: 10_000_000,
-        ..Options::for_method(method)
-    }
+    reference_options(method, tol)
 }
 
 /// `x'' = -sign(x)` from `(1, 0)`, declaring `x` as switching function: crossings at
@@ -287,11 +282,14 @@ fn auto_hands_a_stiff_run_over_to_rodas() {
     assert!(auto.stiff_spans[0].0 < t_switch && auto.stiff_spans[0].1 <= t_switch);
     assert!(s.n_jac > 0 && s.n_lu > 0);
     assert!(s.n_steps * 100 < explicit.stats.n_steps);
-    // The dense output covers both phases: DOPRI5 segments, then RODAS ones.
+    // The dense output covers both phases: DOPRI5 segments, then Rosenbrock ones (at rtol
+    // 1e-6 Rodas5P's, with RODAS's in the window where the two are compared).
     let kinds = dense(&auto).kinds();
-    let first_rodas = kinds.iter().position(|&k| k == DenseKind::Rodas).unwrap();
+    let stiff = |k: DenseKind| matches!(k, DenseKind::Rodas | DenseKind::Rodas5p);
+    let first_rodas = kinds.iter().position(|&k| stiff(k)).unwrap();
     assert!(kinds[..first_rodas].iter().all(|&k| k == DenseKind::Dopri5));
-    assert!(kinds[first_rodas..].iter().all(|&k| k == DenseKind::Rodas));
+    assert!(kinds[first_rodas..].iter().all(|&k| stiff(k)));
+    assert_eq!(kinds.last(), Some(&DenseKind::Rodas5p));
     let mut y = [0.0];
     let mut worst: f64 = 0.0;
     for k in 0..=1000 {
@@ -299,9 +297,9 @@ fn auto_hands_a_stiff_run_over_to_rodas() {
         dense(&auto).eval(t, &mut y).unwrap();
         worst = worst.max((y[0] - t.cos()).abs());
     }
-    // At the nodes the solution is within the tolerance; inside RODAS's long steps (up to 0.75)
-    // its cubic keeps to its order 3 with a constant that the stiffness raises about fourfold
-    // (measured 6e-3 here; see `tests/ode_rodas_convergence.rs`).
+    // At the nodes the solution is within the tolerance; inside the long Rosenbrock steps (up
+    // to 0.75) the interpolants keep to their orders with a constant that the stiffness raises
+    // (RODAS's cubic: 6e-3 here; see `tests/ode_rodas_convergence.rs`).
     let h_max = auto.t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
     eprintln!("auto dense error {worst:e}, longest step {h_max}");
     assert!(worst < 0.1 * h_max.powi(4), "dense error {worst:e}");

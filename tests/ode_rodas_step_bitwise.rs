@@ -6,7 +6,8 @@
 //! instead of a division, changes the step counts of the Fig. 11 run). This test compares the
 //! step, bit for bit, with such a plain implementation (the `m x m` matrix `E` factored by
 //! nalgebra's LU, which `rodas/linalg.rs` reproduces operation for operation) on states along a
-//! trajectory of the model and for several step sizes.
+//! trajectory of the model and for several step sizes, for RODAS and for Rodas5P (the same
+//! stepper with eight stages).
 
 // The reference is written with indices, as the Fortran it stands for.
 #![allow(clippy::needless_range_loop)]
@@ -17,7 +18,7 @@ use common::fig11_params;
 use nalgebra::{DMatrix, DVector, LU};
 use stickslip::model::{StickSlip, N_STATES};
 use stickslip::ode::rodas::step::{rodas_step, RodasWork};
-use stickslip::ode::rodas::tableau::{N_STAGES, RODAS};
+use stickslip::ode::rodas::tableau::{RodasTableau, RODAS, RODAS5P};
 use stickslip::ode::step::Tolerances;
 use stickslip::ode::{solve, Method, Options, Output, System};
 
@@ -26,8 +27,9 @@ fn fig11() -> StickSlip {
     StickSlip::new(fig11_params()).unwrap()
 }
 
-/// One RODAS step the plain way; returns `(err, y_new, u)`.
+/// One step of `tab` the plain way; returns `(err, y_new, u)`.
 fn reference(
+    tab: &RodasTableau,
     sys: &StickSlip,
     t: f64,
     y: &[f64],
@@ -36,7 +38,7 @@ fn reference(
 ) -> (f64, Vec<f64>, Vec<Vec<f64>>) {
     let n = y.len();
     let m = n / 2;
-    let tab = &RODAS;
+    let n_stages = tab.stages;
     let mut f0 = vec![0.0; n];
     sys.rhs(t, y, &mut f0);
     let mut jac = vec![0.0; n * n];
@@ -67,10 +69,10 @@ fn reference(
             b[i] = (b[i] + b2[i]) / fac;
         }
     };
-    let mut u = vec![vec![0.0; n]; N_STAGES];
+    let mut u = vec![vec![0.0; n]; n_stages];
     let mut y_stage = vec![0.0; n];
     let mut dy = vec![0.0; n];
-    for s in 0..N_STAGES {
+    for s in 0..n_stages {
         if s == 0 {
             u[0].copy_from_slice(&f0);
         } else {
@@ -98,9 +100,9 @@ fn reference(
     let mut y_new = vec![0.0; n];
     let mut sum = 0.0;
     for i in 0..n {
-        y_new[i] = y_stage[i] + u[N_STAGES - 1][i];
+        y_new[i] = y_stage[i] + u[n_stages - 1][i];
         let sk = tol.atol[i] + tol.rtol[i] * y[i].abs().max(y_new[i].abs());
-        let r = u[N_STAGES - 1][i] / sk;
+        let r = u[n_stages - 1][i] / sk;
         sum += r * r;
     }
     ((sum / n as f64).sqrt(), y_new, u)
@@ -108,6 +110,12 @@ fn reference(
 
 #[test]
 fn step_is_bitwise_the_plain_loops() {
+    for tab in [&RODAS, &RODAS5P] {
+        compare(tab);
+    }
+}
+
+fn compare(tab: &RodasTableau) {
     let sys = fig11();
     let opts = Options {
         rtol: vec![1e-6],
@@ -137,15 +145,15 @@ fn step_is_bitwise_the_plain_loops() {
         let y = &sol.y[k * N_STATES..(k + 1) * N_STATES];
         let h_step = sol.t[k + 1] - t;
         for h in [h_step, 0.37 * h_step, 3.1 * h_step, 1e-7] {
-            let (err_ref, y_ref, u_ref) = reference(&sys, t, y, h, &tol);
+            let (err_ref, y_ref, u_ref) = reference(tab, &sys, t, y, h, &tol);
             sys.rhs(t, y, &mut work.f0);
             assert!(sys.jacobian(t, y, &mut work.jac));
             work.fx.fill(0.0);
             work.autonomous = true;
             work.w.load(&work.jac);
-            let (err, n_rhs) = rodas_step(&sys, &RODAS, t, y, h, &mut work, &tol);
-            assert_eq!(n_rhs, 5);
-            let at = format!("t = {t}, h = {h:e}");
+            let (err, n_rhs) = rodas_step(&sys, tab, t, y, h, &mut work, &tol);
+            assert_eq!(n_rhs, tab.stages as u64 - 1);
+            let at = format!("{} stages, t = {t}, h = {h:e}", tab.stages);
             assert_eq!(err.to_bits(), err_ref.to_bits(), "err at {at}");
             for i in 0..N_STATES {
                 assert_eq!(
@@ -153,7 +161,7 @@ fn step_is_bitwise_the_plain_loops() {
                     y_ref[i].to_bits(),
                     "y_new[{i}] {at}"
                 );
-                for s in 0..N_STAGES {
+                for s in 0..tab.stages {
                     assert_eq!(
                         work.u[s][i].to_bits(),
                         u_ref[s][i].to_bits(),

@@ -112,7 +112,7 @@ def add_parsers(sub: Any) -> None:
     ly.add_argument("--renorm", type=_positive, help="re-orthonormalisation interval [s]")
     ly.add_argument(
         "--integrator",
-        choices=("dopri5", "dop853", "rodas", "auto"),
+        choices=("dopri5", "dop853", "rodas", "rodas5p", "auto"),
         default="dopri5",
         help="integration method of the trajectory and its tangent vectors (dopri5)",
     )

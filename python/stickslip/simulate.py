@@ -245,24 +245,28 @@ def simulate(
         and lift-off modes (``eps`` unused): a sticking block moves with the belt exactly while
         the friction it needs stays within ``mu_st N``; the modes are in ``solution.modes``,
         ``solution.transitions`` and the observables ``"stick1"``, ``"stick2"``.
-    method : {"dopri5", "dop853", "rodas", "auto"}
+    method : {"dopri5", "dop853", "rodas", "rodas5p", "auto"}
         Integration method, each with the step control of Hairer's code, the same dense output,
         events, statistics and errors. ``"dopri5"`` (default): Dormand-Prince 5(4), for moderate
         accuracy. ``"dop853"``: Dormand-Prince 8(5,3), for tight tolerances (about half the
         evaluations of DOPRI5 at ``rtol = 1e-10`` on the paper's Fig. 5 case). ``"rodas"``: the
         L-stable Rosenbrock method of order 4 with the exact (dual-number) Jacobian, for stiff
         runs such as the ``tanh`` model's stick phases (``nfev``, ``njev``, ``nlu`` count its
-        work). ``"auto"``: DOPRI5, continued by RODAS from the point where the stiffness test
-        finds it held back by stability (``solution.stats.switched_at``): Hairer's test on every
-        step, sharpened every 50th step (and every step once positive) by the tangent estimate
-        of ``|h lambda|`` from the exact Jacobian, which also sees stiffness that saturates
-        within a step (small ``eps``, loose ``rtol``); those probes' Jacobians are not counted
-        in ``njev``. At ``rtol <= 1e-6`` RODAS hands the run back to the explicit method where
+        work). ``"rodas5p"``: Steinebach's Rodas5P (2023), the same kind of method of order 5
+        with a dense output of order 4, for stiff runs at ``rtol <= 1e-5`` (on the Fig. 11 case
+        at equal error about 1.5 times as fast as RODAS at ``rtol = 1e-8``). ``"auto"``: DOPRI5,
+        continued by a Rosenbrock method (RODAS, or Rodas5P at ``rtol <= 1e-5``) from the point
+        where the stiffness test finds it held back by stability
+        (``solution.stats.switched_at``): Hairer's test on every step, sharpened every 50th
+        step (and every step once positive) by the tangent estimate of ``|h lambda|`` from the
+        exact Jacobian, which also sees stiffness that saturates within a step (small ``eps``,
+        loose ``rtol``); those probes' Jacobians are not counted in ``njev``. At
+        ``rtol <= 1e-6`` the Rosenbrock method hands the run back to the explicit method where
         the stiff stretch ends (the spectral radius of its Jacobian allows the explicit method
-        steps four times RODAS's for 10 steps in a row: a stick phase giving way to slip), and
+        steps four times its own for 10 steps in a row: a stick phase giving way to slip), and
         takes over again at the next one (``solution.stats.n_handbacks``). For
-        ``rtol <= 1e-9`` DOP853 (handing over to RODAS only where a trial RODAS step ten times
-        its own passes; there RODAS's order 4 would otherwise cost more steps than stiffness
+        ``rtol <= 1e-9`` DOP853, handing over to Rodas5P only where a trial Rodas5P step four
+        times its own passes (where stiffness costs DOP853 more steps than Rodas5P's order
         does).
     warn_stiff : bool
         If True (default), a run of an explicit method that was held back by stiffness (at

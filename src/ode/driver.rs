@@ -21,7 +21,7 @@ use super::hinit::initial_step;
 use super::input::check_input;
 use super::method::Method;
 use super::options::Options;
-use super::rodas::Rodas;
+use super::rodas::{Five, Rodas};
 use super::solution::{EventRecord, Output, Solution, Status};
 use super::stats::Stats;
 use super::step::Tolerances;
@@ -60,11 +60,16 @@ pub fn solve<S: System + ?Sized>(
         Method::Dopri5 => run.whole::<Dopri5>(opts, interrupt),
         Method::Dop853 => run.whole::<Dop853>(opts, interrupt),
         Method::Rodas => run.whole::<Rodas>(opts, interrupt),
+        Method::Rodas5p => run.whole::<Rodas<Five>>(opts, interrupt),
         // See `Method::Auto`: at DOP853's tolerances RODAS takes over only where it is far
         // cheaper (`phases.rs`, `auto_tight`).
         Method::Auto => match Method::auto_explicit(&opts.rtol) {
             Method::Dop853 => run.auto_tight(interrupt),
-            _ => run.auto(&mut Dopri5::new(n), interrupt),
+            _ => run.auto(
+                &mut Dopri5::new(n),
+                Method::auto_stiff(&opts.rtol),
+                interrupt,
+            ),
         },
     };
     Ok(run.into_solution())

@@ -2,7 +2,8 @@
 //!
 //! Every method of the family hands the driver a polynomial on its step `[t0, t0 + h]`: DOPRI5
 //! the quartic of Shampine's continuous extension (`dopri5.f`'s `CONTD5`), DOP853 the degree-7
-//! one of `dop853.f`'s `CONTD8`, RODAS the cubic of `rodas.f`'s `CONTRO`. Events and switching
+//! one of `dop853.f`'s `CONTD8`, RODAS the cubic of `rodas.f`'s `CONTRO` (Rodas5P a quartic of
+//! the same form). Events and switching
 //! functions are located on it and the whole-run [`crate::ode::DenseOutput`] stores it, through
 //! the small [`Interpolant`] trait (generic, so the DOPRI5 path is compiled as before, without
 //! dynamic dispatch) and the [`DenseKind`] tag that says how a stored coefficient block is to be
@@ -10,7 +11,7 @@
 
 use super::dense::contd5;
 use super::dop853::dense::contd8;
-use super::rodas::dense::contro;
+use super::rodas::dense::{contro, contro5};
 
 /// Which continuous extension a block of coefficients belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -22,6 +23,8 @@ pub enum DenseKind {
     Dop853,
     /// RODAS: 4 coefficient vectors, order 3.
     Rodas,
+    /// Rodas5P: 5 coefficient vectors, order 4.
+    Rodas5p,
 }
 
 impl DenseKind {
@@ -31,15 +34,17 @@ impl DenseKind {
             Self::Dopri5 => 5,
             Self::Dop853 => 8,
             Self::Rodas => 4,
+            Self::Rodas5p => 5,
         }
     }
 
-    /// A small stable code for serialisation (`0`, `1`, `2`).
+    /// A small stable code for serialisation (`0`, `1`, `2`, `3`).
     pub fn code(self) -> u8 {
         match self {
             Self::Dopri5 => 0,
             Self::Dop853 => 1,
             Self::Rodas => 2,
+            Self::Rodas5p => 3,
         }
     }
 
@@ -49,6 +54,7 @@ impl DenseKind {
             0 => Some(Self::Dopri5),
             1 => Some(Self::Dop853),
             2 => Some(Self::Rodas),
+            3 => Some(Self::Rodas5p),
             _ => None,
         }
     }
@@ -60,6 +66,7 @@ impl DenseKind {
             Self::Dopri5 => contd5(r, s, out),
             Self::Dop853 => contd8(r, s, out),
             Self::Rodas => contro(r, s, out),
+            Self::Rodas5p => contro5(r, s, out),
         }
     }
 }

@@ -7,21 +7,24 @@
 //! * [`Method::Rodas`]: the L-stable Rosenbrock method of order 4(3) of Hairer's `rodas.f`
 //!   (HNW II, Sec. VI.4), for stiff problems such as the paper's `tanh(v/eps)` friction in
 //!   stick phases.
-//! * [`Method::Auto`]: at moderate tolerances DOPRI5, continued by `Rodas` from the point where
-//!   the stiffness test says the explicit method is held back by stability, in LSODA's spirit
-//!   (Petzold 1983); at `rtol <= 1e-6` RODAS hands the run back where the stiff stretch ends
-//!   (the spectral radius of its Jacobian says the explicit method could take steps four times
+//! * [`Method::Rodas5p`]: Steinebach's Rodas5P (2023), L-stable, of order 5(4) with a dense
+//!   output of order 4, the same kind of method at tighter tolerances.
+//! * [`Method::Auto`]: at moderate tolerances DOPRI5, continued by a Rosenbrock method (RODAS,
+//!   or Rodas5P at `rtol <= 1e-5`: [`AUTO_RODAS5P_RTOL`]; RODAS wherever Rodas5P's steps
+//!   collapse, `phases.rs`, `StiffPair`) from the point where the stiffness test says the
+//!   explicit method is held back by stability, in LSODA's spirit (Petzold 1983); at
+//!   `rtol <= 1e-6` the Rosenbrock method hands the run back where the stiff stretch ends (the
+//!   spectral radius of its Jacobian says the explicit method could take steps four times
 //!   longer: `rodas/handback.rs`), since each stick phase of the paper's model is followed by a
-//!   slip phase where RODAS's order 4 costs far more than the explicit method; at looser
-//!   tolerances the slip phases take few steps and each return to RODAS costs the steps that
-//!   open a stiff span, and the switch is one-way ([`AUTO_HANDBACK_RTOL`]). At tight tolerances
-//!   DOP853, since there RODAS's order 4 needs about as many steps as the stability limit costs
-//!   an order-8 method (on the Fig. 11 case at `rtol = 1e-10`: 60 000 RODAS steps, 2.7x the time
-//!   of DOP853's 54 000 stability-limited ones; at `1e-6`: 5 600 against 40 000). Only where
-//!   the stiffness is extreme does DOP853 hand over to RODAS: when a stiff span opens and a
-//!   trial RODAS step ten times DOP853's passes the error test (`phases.rs`,
-//!   `HANDOVER_STEP_RATIO`; at `eps = 1e-8` and `rtol = 1e-9` RODAS finishes the Fig. 11 case's
-//!   2 s in 2 400 steps where DOP853 would need 85 million).
+//!   slip phase where a Rosenbrock method's order costs far more than the explicit method; at
+//!   looser tolerances the slip phases take few steps and each return costs the steps that
+//!   open a stiff span, and the switch is one-way ([`AUTO_HANDBACK_RTOL`]). At tight
+//!   tolerances DOP853 ([`AUTO_DOP853_RTOL`]), handing over to Rodas5P only when a stiff span
+//!   opens and a trial Rodas5P step four times DOP853's passes the error test (`phases.rs`,
+//!   `HANDOVER_STEP_RATIO`). With RODAS in that role (order 4) the trial was ten times DOP853's
+//!   step and rarely passed at `eps = 1e-4` (on the Fig. 11 case at `rtol = 1e-10` RODAS took
+//!   60 000 steps, 2.7x the time of DOP853's 54 000 stability-limited ones); Rodas5P's order 5
+//!   takes the stick phases there: 41.7 ms against DOP853's 65.6 ms alone (2026-12-23).
 
 use std::fmt;
 
@@ -45,6 +48,16 @@ pub const AUTO_DOP853_RTOL: f64 = 1e-9;
 /// (best of 3).
 pub const AUTO_HANDBACK_RTOL: f64 = 1e-6;
 
+/// Relative tolerance at or below which [`Method::Auto`]'s stiff phases run Rodas5P instead of
+/// RODAS.
+///
+/// On the paper's Fig. 11 case (stick-slip, `eps = 1e-4`; 201 output times, best of 7,
+/// 2026-12-23) Rodas5P's order 5 pays from `rtol = 1e-5` on: there 6.9 ms at error 2.5e-6
+/// against RODAS's 7.0 ms at 7.6e-6, at `1e-8` 24.8 ms at 5.8e-9 against 36.7 ms at 8.4e-9.
+/// At `1e-4` and looser RODAS's cheaper steps win (`1e-3`: 2.8 ms at error 9e-3 against 3.6 ms
+/// at 1.3e-2).
+pub const AUTO_RODAS5P_RTOL: f64 = 1e-5;
+
 /// An integration method.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -55,6 +68,8 @@ pub enum Method {
     Dop853,
     /// The Rosenbrock method RODAS (order 4, embedded 3, L-stable, 3rd-order dense output).
     Rodas,
+    /// The Rosenbrock method Rodas5P (order 5, embedded 4, L-stable, 4th-order dense output).
+    Rodas5p,
     /// DOPRI5 switching to RODAS when the stiffness test fires (and back where the stiff
     /// stretch ends, at `rtol <= 1e-6`), or DOP853 at tight tolerances (switching only where
     /// RODAS's steps would be ten times longer).
@@ -63,15 +78,22 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of the documentation.
-    pub const ALL: [Method; 4] = [Self::Dopri5, Self::Dop853, Self::Rodas, Self::Auto];
+    pub const ALL: [Method; 5] = [
+        Self::Dopri5,
+        Self::Dop853,
+        Self::Rodas,
+        Self::Rodas5p,
+        Self::Auto,
+    ];
 
     /// The name used by the bindings and scene files (`"dopri5"`, `"dop853"`, `"rodas"`,
-    /// `"auto"`).
+    /// `"rodas5p"`, `"auto"`).
     pub fn name(self) -> &'static str {
         match self {
             Self::Dopri5 => "dopri5",
             Self::Dop853 => "dop853",
             Self::Rodas => "rodas",
+            Self::Rodas5p => "rodas5p",
             Self::Auto => "auto",
         }
     }
@@ -90,6 +112,16 @@ impl Method {
     /// relative tolerances (the smallest one decides; see [`AUTO_HANDBACK_RTOL`]).
     pub fn auto_hands_back(rtol: &[f64]) -> bool {
         smallest(rtol) <= AUTO_HANDBACK_RTOL
+    }
+
+    /// The Rosenbrock method of [`Method::Auto`]'s stiff phases for the relative tolerances
+    /// `rtol` (the smallest one decides; see [`AUTO_RODAS5P_RTOL`]).
+    pub fn auto_stiff(rtol: &[f64]) -> Self {
+        if smallest(rtol) <= AUTO_RODAS5P_RTOL {
+            Self::Rodas5p
+        } else {
+            Self::Rodas
+        }
     }
 
     /// The explicit method [`Method::Auto`] runs for the relative tolerances `rtol` (the

@@ -101,7 +101,7 @@ impl Options {
                 beta: 0.0,
                 ..base
             },
-            Method::Rodas => Self {
+            Method::Rodas | Method::Rodas5p => Self {
                 min_factor: 0.2,
                 max_factor: 6.0,
                 beta: 0.0,

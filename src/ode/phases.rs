@@ -29,7 +29,7 @@ use super::driver::{Interrupt, Phase, Run};
 use super::error::Failure;
 use super::method::Method;
 use super::options::Options;
-use super::rodas::Rodas;
+use super::rodas::{Five, Four, Rodas, Variant};
 use super::solution::Status;
 use super::stats::Stats;
 use super::step::Tolerances;
@@ -42,18 +42,86 @@ use super::system::System;
 /// dual-number Jacobian), a DOPRI5 step 6: every 50 steps adds about 4 % to a non-stiff run.
 pub const PROBE_EVERY: u64 = 50;
 
-/// How many times DOP853's stability-limited step a trial RODAS step must be to hand a stiff
-/// span of `auto`'s DOP853 phase over to RODAS.
+/// How many times DOP853's stability-limited step a trial Rodas5P step must be to hand a stiff
+/// span of `auto`'s DOP853 phase over to it.
 ///
-/// A RODAS step on the paper's 16-state model costs five evaluations, the dual-number Jacobian
-/// (about 13 evaluations, see [`PROBE_EVERY`]), one LU and six solves, against DOP853's twelve
-/// evaluations; measured, a RODAS step takes about 2.4 times a DOP853 step (Fig. 11 case at
-/// `rtol = 1e-10`: 60 000 RODAS steps in 2.7 times the time of 54 000 DOP853 ones). RODAS pays
-/// where its steps are longer than that ratio; the factor 10 leaves a margin of four for the
-/// trial step not being typical of the span. There the two are far apart: on the Fig. 11 case
-/// (`eps = 1e-4`) at `rtol = 1e-10` RODAS's steps are about twice DOP853's stability-limited
-/// ones, at `eps = 1e-8` and `rtol = 1e-9` 30 000 times.
-pub const HANDOVER_STEP_RATIO: f64 = 10.0;
+/// A Rodas5P step on the paper's 16-state model costs seven evaluations, the dual-number
+/// Jacobian (about 13 evaluations, see [`PROBE_EVERY`]), one LU and eight solves, against
+/// DOP853's twelve evaluations: about 2.8 DOP853 steps. It pays where its steps are longer
+/// than that; the factor 4 leaves a small margin for the trial step not being typical of the
+/// span, and was the fastest of 1, 2, 4 (and RODAS's earlier 10) on the Fig. 11 case at
+/// `rtol = 1e-9 ... 1e-12` (2026-12-23: at `1e-10` 41.7 ms with 4, 48.4 ms with 2). With
+/// RODAS's order 4 the factor was 10 and the Fig. 11 case stayed DOP853 (at `rtol = 1e-10`
+/// RODAS's steps there are about twice DOP853's stability-limited ones).
+pub const HANDOVER_STEP_RATIO: f64 = 4.0;
+
+/// Accepted steps of each method in the comparison of [`StiffPair`].
+pub const COMPARISON_STEPS: u32 = 20;
+
+/// How many times the time Rodas5P advanced in [`COMPARISON_STEPS`] steps RODAS must advance in
+/// as many for it to take over. A RODAS step costs about 0.8 of a Rodas5P step (five
+/// evaluations and six solves against seven and eight, one Jacobian and one LU each), so it
+/// pays from a ratio of 1.25; 3 leaves a margin for the two windows not being alike. Where
+/// Rodas5P works the two are far from it: on the Fig. 11 case RODAS's steps are about half of
+/// Rodas5P's at equal tolerance; at `eps = 1e-8` Rodas5P's stay at 6e-8 s where RODAS's grow
+/// to 1e-3 s.
+pub const COMPARISON_RATIO: f64 = 3.0;
+
+/// `auto`'s stiff methods: Rodas5P at `rtol <= AUTO_RODAS5P_RTOL`, RODAS at looser tolerances
+/// and wherever Rodas5P's steps collapse.
+///
+/// Rodas5P's larger coefficients make it more sensitive than RODAS to a right-hand side that is
+/// far from linear on the scale of a step: on the paper's model with `eps = 1e-8` (the friction
+/// law's `tanh` changes over 1e-8 m/s of sliding speed, ten times `atol`) its steps stay at
+/// about 6e-8 s through a stick phase (200 000 steps for 0.016 s), where RODAS's grow to 4e-3
+/// s (the whole 2 s in 450 steps); with `eps >= 1e-7` Rodas5P is the faster of the two
+/// everywhere. A trial step does not tell them apart (from Rodas5P's state both methods'
+/// errors grow like `h`), progress does: the run's first stiff phase begins with
+/// [`COMPARISON_STEPS`] accepted steps of Rodas5P, continues with as many of RODAS, and the
+/// method that advanced further per cost ([`COMPARISON_RATIO`]) runs the rest of the run's
+/// stiff phases.
+pub(crate) struct StiffPair {
+    five: Rodas<Five>,
+    four: Rodas<Four>,
+    /// Whether RODAS runs the stiff phases (from the start at loose tolerances, or since the
+    /// comparison found Rodas5P's steps collapsed).
+    on_four: bool,
+    /// Whether the comparison is still to be made.
+    compare: bool,
+}
+
+impl StiffPair {
+    /// Both methods for dimension `n`; RODAS from the start if `four` is set.
+    pub(crate) fn new(n: usize, four: bool) -> Self {
+        Self {
+            five: Rodas::new(n),
+            four: Rodas::new(n),
+            on_four: four,
+            compare: !four,
+        }
+    }
+
+    /// Sets up the active method to start at the current point, whose derivative is `f0`.
+    fn start_at(&mut self, f0: &[f64]) {
+        if self.on_four {
+            self.four.f0_mut().copy_from_slice(f0);
+            self.four.restart();
+        } else {
+            self.five.f0_mut().copy_from_slice(f0);
+            self.five.restart();
+        }
+    }
+}
+
+/// How a stiff phase of `auto` ended.
+enum StiffEnd {
+    /// The run is over.
+    Done(Result<Status, Failure>),
+    /// The stiff method handed the run back; the explicit method continues with this step.
+    HandedBack(f64),
+    /// The method has taken the steps it was asked for; it would continue with this step.
+    Probe(f64),
+}
 
 impl<S: System + ?Sized> Run<'_, S> {
     /// A whole run with one method, its controller set up from `control`.
@@ -79,6 +147,7 @@ impl<S: System + ?Sized> Run<'_, S> {
     pub(super) fn auto<M: Stepper>(
         &mut self,
         m: &mut M,
+        stiff_method: Method,
         interrupt: Interrupt<'_>,
     ) -> Result<Status, Failure> {
         let opts = self.opts;
@@ -87,7 +156,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         let switch = opts.stiffness_interval > 0;
         let n = self.sys.dim();
         let mut probed = Probed::around(std::mem::replace(m, M::new(n)), n);
-        let mut rodas = Rodas::new(n);
+        let mut stiff = StiffPair::new(n, stiff_method == Method::Rodas);
         let outcome = loop {
             let ctrl = M::controller(&explicit);
             let h_explicit = match self.integrate(&mut probed, ctrl, h, switch, &mut *interrupt) {
@@ -95,11 +164,10 @@ impl<S: System + ?Sized> Run<'_, S> {
                 Phase::Stiff { h } => h,
                 Phase::NonStiff { .. } => unreachable!("an explicit method does not hand back"),
             };
-            // The explicit method's f at the current point is RODAS's first f0: no evaluation;
-            // its Jacobian is evaluated afresh.
-            rodas.f0_mut().copy_from_slice(probed.f0());
-            rodas.restart();
-            match self.rodas_phase(&mut rodas, &mut probed, h_explicit, &mut *interrupt) {
+            // The explicit method's f at the current point is the stiff method's first f0: no
+            // evaluation; its Jacobian is evaluated afresh.
+            stiff.start_at(probed.f0());
+            match self.stiff_phase(&mut stiff, &mut probed, h_explicit, &mut *interrupt) {
                 Ok(h_next) => h = h_next,
                 Err(outcome) => break outcome,
             }
@@ -123,7 +191,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         let mut h = self.begin(&mut m)?;
         let explicit = opts.with_step_control_of(Method::Dop853);
         let switch = opts.stiffness_interval > 0;
-        let mut rodas = Rodas::new(n);
+        let mut stiff = StiffPair::new(n, false);
         loop {
             let ctrl = Dop853::controller(&explicit);
             let h_explicit = match self.integrate(&mut m, ctrl, h, switch, &mut *interrupt) {
@@ -131,25 +199,31 @@ impl<S: System + ?Sized> Run<'_, S> {
                 Phase::Stiff { h } => h,
                 Phase::NonStiff { .. } => unreachable!("an explicit method does not hand back"),
             };
-            let Some(h_stiff) = self.rodas_pays(&mut rodas, m.f0(), h_explicit) else {
+            let h_trial = HANDOVER_STEP_RATIO * h_explicit;
+            let trial = if stiff.on_four {
+                self.rodas_pays(&mut stiff.four, m.f0(), h_trial)
+            } else {
+                self.rodas_pays(&mut stiff.five, m.f0(), h_trial)
+            };
+            let Some(h_stiff) = trial else {
                 h = h_explicit;
                 continue;
             };
-            match self.rodas_phase(&mut rodas, &mut m, h_stiff, &mut *interrupt) {
+            match self.stiff_phase(&mut stiff, &mut m, h_stiff, &mut *interrupt) {
                 Ok(h_next) => h = h_next,
                 Err(outcome) => return outcome,
             }
         }
     }
 
-    /// The trial of [`Run::auto_tight`]: from the current point, whose derivative is `f0`, one
-    /// RODAS attempt of [`HANDOVER_STEP_RATIO`] times the explicit method's next step
-    /// `h_explicit`. Returns the trial step if it passes RODAS's error test, `None` if not or
-    /// if the span's end, `max_step` or the system's step limit leave no room for it (RODAS
-    /// could then save fewer than that many explicit steps). The attempt's work is counted; its
-    /// `f0` and Jacobian are those of RODAS's first step if it takes over.
-    fn rodas_pays(&mut self, rodas: &mut Rodas, f0: &[f64], h_explicit: f64) -> Option<f64> {
-        let h = HANDOVER_STEP_RATIO * h_explicit;
+    /// A trial step: from the current point, whose derivative is `f0`, one attempt of the
+    /// Rosenbrock method `rodas` with step `h` (the trial of [`Run::auto_tight`],
+    /// [`HANDOVER_STEP_RATIO`] times the explicit method's next step, and the fallback probe of
+    /// [`StiffPair`]). Returns `h` if the attempt passes the error test, `None` if not or if the
+    /// span's end, `max_step` or the system's step limit leave no room for it (the method could
+    /// then save fewer steps than the trial asks). The attempt's work is counted; its `f0` and
+    /// Jacobian are those of the method's first step if it takes over.
+    fn rodas_pays<V: Variant>(&mut self, rodas: &mut Rodas<V>, f0: &[f64], h: f64) -> Option<f64> {
         let room = (self.t_end - self.t) * self.dir;
         let cap = self.h_max.min(self.sys.max_step_hint(self.t, &self.y, h));
         if h.abs() > room || h.abs() > cap {
@@ -162,16 +236,18 @@ impl<S: System + ?Sized> Run<'_, S> {
         (err <= 1.0).then_some(h)
     }
 
-    /// RODAS from the current point with first step `h`, `rodas` holding `f` at the current
-    /// point (and possibly its Jacobian), taking over from the explicit method `m`: to the end
-    /// (`Err` with the run's outcome) or, when `m`'s stiffness test is on and the tolerances are
-    /// at most [`super::method::AUTO_HANDBACK_RTOL`], until RODAS hands the run back
+    /// A stiff phase of `auto` from the current point with first step `h`, the active method of
+    /// `stiff` holding `f` at the current point (and possibly its Jacobian), taking over from
+    /// the explicit method `m`: to the end (`Err` with the run's outcome) or, when `m`'s
+    /// stiffness test is on and the tolerances are at most
+    /// [`super::method::AUTO_HANDBACK_RTOL`], until the stiff method hands the run back
     /// (`rodas/handback.rs`): then `Ok` with the next step, `m` holding `f` at the current
     /// point. The explicit method's stiff span ends here (its steps are no longer limited by
-    /// stability); the first switch and every handback are recorded in the statistics.
-    fn rodas_phase<M: Stepper>(
+    /// stability); the first switch and every handback are recorded in the statistics. A
+    /// Rodas5P phase is probed once for its fallback to RODAS ([`StiffPair`]).
+    fn stiff_phase<M: Stepper>(
         &mut self,
-        rodas: &mut Rodas,
+        stiff: &mut StiffPair,
         m: &mut M,
         h: f64,
         interrupt: Interrupt<'_>,
@@ -180,20 +256,94 @@ impl<S: System + ?Sized> Run<'_, S> {
         self.spans.close_at_handover();
         let hand_back =
             self.opts.stiffness_interval > 0 && Method::auto_hands_back(&self.opts.rtol);
-        match M::STIFF_LIMIT {
-            Some(limit) if hand_back => rodas.watch(limit),
-            _ => rodas.unwatch(),
-        }
-        let stiff = self.opts.with_step_control_of(Method::Rodas);
-        match self.integrate(rodas, Rodas::controller(&stiff), h, false, interrupt) {
-            Phase::Done(outcome) => Err(outcome),
-            Phase::NonStiff { h } => {
+        let limit = M::STIFF_LIMIT.filter(|_| hand_back);
+        let end = if stiff.compare {
+            self.compare_stiff(stiff, limit, h, &mut *interrupt)
+        } else if stiff.on_four {
+            stiff.four.watch(limit, None);
+            self.rosenbrock(&mut stiff.four, h, &mut *interrupt)
+        } else {
+            stiff.five.watch(limit, None);
+            self.rosenbrock(&mut stiff.five, h, &mut *interrupt)
+        };
+        match end {
+            StiffEnd::Done(outcome) => Err(outcome),
+            StiffEnd::HandedBack(h) => {
                 self.stats.n_handbacks += 1;
-                let f0 = rodas.f0_at(self.sys, self.t, &self.y, &mut self.stats);
+                let f0 = if stiff.on_four {
+                    stiff.four.f0_at(self.sys, self.t, &self.y, &mut self.stats)
+                } else {
+                    stiff.five.f0_at(self.sys, self.t, &self.y, &mut self.stats)
+                };
                 m.f0_mut().copy_from_slice(f0);
                 Ok(h)
             }
-            Phase::Stiff { .. } => unreachable!("RODAS does not test for stiffness"),
+            StiffEnd::Probe(_) => unreachable!("a phase ends in a handback or with the run"),
+        }
+    }
+
+    /// The comparison of [`StiffPair`]: Rodas5P for [`COMPARISON_STEPS`] accepted steps from
+    /// the current point with first step `h`, RODAS for as many, then the one that advanced
+    /// further per cost to the end of the phase. A handback or the run's end within either
+    /// window ends the phase there, and the comparison is left to the next phase.
+    fn compare_stiff(
+        &mut self,
+        stiff: &mut StiffPair,
+        limit: Option<f64>,
+        h: f64,
+        interrupt: Interrupt<'_>,
+    ) -> StiffEnd {
+        let t0 = self.t;
+        stiff.five.watch(limit, Some(COMPARISON_STEPS));
+        let h = match self.rosenbrock(&mut stiff.five, h, &mut *interrupt) {
+            StiffEnd::Probe(h) => h,
+            end => return end,
+        };
+        let (t1, f0) = (
+            self.t,
+            stiff
+                .five
+                .f0_at(self.sys, self.t, &self.y, &mut self.stats)
+                .to_vec(),
+        );
+        stiff.four.f0_mut().copy_from_slice(&f0);
+        stiff.four.restart();
+        stiff.four.watch(limit, Some(COMPARISON_STEPS));
+        let h = match self.rosenbrock(&mut stiff.four, h, &mut *interrupt) {
+            StiffEnd::Probe(h) => h,
+            // The next phase starts with Rodas5P again, and compares.
+            end => return end,
+        };
+        stiff.compare = false;
+        let (five, four) = ((t1 - t0).abs(), (self.t - t1).abs());
+        if four > COMPARISON_RATIO * five {
+            // Rodas5P's steps have collapsed: RODAS from here on.
+            stiff.on_four = true;
+            stiff.four.watch(limit, None);
+            return self.rosenbrock(&mut stiff.four, h, &mut *interrupt);
+        }
+        let f0 = stiff.four.f0_at(self.sys, self.t, &self.y, &mut self.stats);
+        stiff.five.f0_mut().copy_from_slice(f0);
+        stiff.five.restart();
+        stiff.five.watch(limit, None);
+        self.rosenbrock(&mut stiff.five, h, &mut *interrupt)
+    }
+
+    /// The Rosenbrock method `rodas` from the current point with first step `h` and a fresh
+    /// controller, until the run ends, the method hands the run back or its fallback probe is
+    /// due.
+    fn rosenbrock<V: Variant>(
+        &mut self,
+        rodas: &mut Rodas<V>,
+        h: f64,
+        interrupt: Interrupt<'_>,
+    ) -> StiffEnd {
+        let control = self.opts.with_step_control_of(V::METHOD);
+        match self.integrate(rodas, Rodas::<V>::controller(&control), h, false, interrupt) {
+            Phase::Done(outcome) => StiffEnd::Done(outcome),
+            Phase::NonStiff { h } if rodas.take_probe() => StiffEnd::Probe(h),
+            Phase::NonStiff { h } => StiffEnd::HandedBack(h),
+            Phase::Stiff { .. } => unreachable!("a Rosenbrock method does not test for stiffness"),
         }
     }
 }

@@ -32,10 +32,11 @@ pub struct Stats {
     pub n_stiff_steps: u64,
     /// The method the run started with ([`Method::Auto`] is resolved to the one it chose).
     pub method: Method,
-    /// With [`Method::Auto`]: the time from which RODAS first took over, if it did.
+    /// With [`Method::Auto`]: the time from which a Rosenbrock method (RODAS or Rodas5P) first
+    /// took over, if it did.
     pub switched_at: Option<f64>,
-    /// With [`Method::Auto`]: how many times RODAS handed the run back to the explicit method
-    /// at the end of a stiff stretch.
+    /// With [`Method::Auto`]: how many times the Rosenbrock method handed the run back to the
+    /// explicit method at the end of a stiff stretch.
     pub n_handbacks: u64,
 }
 
@@ -62,7 +63,7 @@ impl fmt::Display for Stats {
             write!(f, " jac={} lu={}", self.n_jac, self.n_lu)?;
         }
         if let Some(t) = self.switched_at {
-            write!(f, " (rodas from t={t}")?;
+            write!(f, " (rosenbrock from t={t}")?;
             if self.n_handbacks > 0 {
                 write!(f, ", handed back {} times", self.n_handbacks)?;
             }

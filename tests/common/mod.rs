@@ -93,6 +93,27 @@ impl System for Oscillator {
     }
 }
 
+/// [`Oscillator`] with its (constant) Jacobian and zero `f_t`, for the Rosenbrock methods'
+/// exact-Jacobian path.
+pub struct ExactOscillator;
+
+impl System for ExactOscillator {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        Oscillator.rhs(t, y, dydt);
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) -> bool {
+        jac.copy_from_slice(&[0.0, 1.0, -1.0, 0.0]);
+        true
+    }
+    fn time_derivative(&self, _t: f64, _y: &[f64], dfdt: &mut [f64]) -> bool {
+        dfdt.fill(0.0);
+        true
+    }
+}
+
 /// Linear rotation `y' = omega J y` with `J = [[0, -1], [1, 0]]`: the flow turns the plane by the
 /// angle `omega (t - t0)`.
 pub struct Rotation {
@@ -262,6 +283,17 @@ pub fn method_options(method: Method, rtol: f64, atol: f64) -> Options {
         atol: vec![atol],
         max_steps: 2_000_000,
         ..Options::default()
+    }
+}
+
+/// `rtol = atol = tol` with the step control of `method`'s reference code and room for long
+/// runs (10 million steps).
+pub fn reference_options(method: Method, tol: f64) -> Options {
+    Options {
+        rtol: vec![tol],
+        atol: vec![tol],
+        max_steps: 10_000_000,
+        ..Options::for_method(method)
     }
 }
 

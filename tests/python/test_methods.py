@@ -26,7 +26,7 @@ SPAN = (0.0, 20.0)
 #: 201 uniform times: the issue's error measure (max over them of the max abs position error).
 T_CHECK = np.linspace(*SPAN, 201)
 EXPLICIT = ("dopri5", "dop853")
-METHODS = ("dopri5", "dop853", "rodas", "auto")
+METHODS = ("dopri5", "dop853", "rodas", "rodas5p", "auto")
 
 
 def position_error(sol: stickslip.Solution, ref: np.ndarray) -> float:
@@ -86,7 +86,7 @@ def test_every_method_has_the_same_solution_surface(method: str) -> None:
     assert sol.stats.method == ("dopri5" if method == "auto" else method)
     assert sol.nfev == sol.stats.n_rhs > 0
     assert (sol.njev, sol.nlu) == (sol.stats.n_jac, sol.stats.n_lu)
-    if method == "rodas":
+    if method in ("rodas", "rodas5p"):
         assert sol.njev == sol.stats.n_accepted and sol.nlu == sol.stats.n_steps
     else:
         assert sol.njev == sol.nlu == 0

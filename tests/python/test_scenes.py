@@ -171,7 +171,7 @@ def test_overrides_layer():
         ('[run]\nsamples = "all"', '[run].samples: expected an integer or "steps"'),
         (
             '[run]\nmethod = "rk4"',
-            "[run].method: unknown method 'rk4' (available: dopri5, dop853, rodas, auto)",
+            "[run].method: unknown method 'rk4' (available: dopri5, dop853, rodas, rodas5p, auto)",
         ),
         ("[run]\nt_span = [1.0, 1.0]", "[run].t_span: must be two distinct finite times"),
         ("[run]\nt_end = 1.0\nt_span = [0.0, 2.0]", "[run]: give either t_end or t_span"),

@@ -1,34 +1,44 @@
-//! The dense output of RODAS on one step, in the form of `rodas.f`'s `CONTRO`.
+//! The dense output of a Rosenbrock method of the family on one step, in the form of `rodas.f`'s
+//! `CONTRO`.
 //!
-//! With `s = (t - t0)/h` the cubic is `(1 - s) r1 + s (r2 + (1 - s) (r3 + s r4))` with `r1 = y0`,
-//! `r2 = y1` and `r3, r4` the weighted sums `sum_j dense_kj u_j` of the stages (HNW II,
-//! Sec. VI.4, Eq. (4.23)): an interpolant of order 3 that, unlike a Hermite cubic, needs no
-//! derivative at the step end, and stays bounded on stiff components since the `u_j` are.
+//! With `s = (t - t0)/h` the polynomial is `(1 - s) r1 + s (r2 + (1 - s) (r3 + s r4))` for RODAS
+//! and `(1 - s) r1 + s (r2 + (1 - s) (r3 + s (r4 + s r5)))` for Rodas5P, with `r1 = y0`,
+//! `r2 = y1` and `r3, r4 (, r5)` the weighted sums `sum_j dense_kj u_j` of the stages (HNW II,
+//! Sec. VI.4, Eq. (4.23); Steinebach 2023): interpolants of order 3 and 4 that, unlike a
+//! Hermite polynomial, need no derivative at the step end, and stay bounded on stiff components
+//! since the `u_j` are.
 
-use super::tableau::{RodasTableau, N_STAGES};
+use super::tableau::{RodasTableau, MAX_DENSE, MAX_STAGES};
 use crate::ode::interpolant::{DenseKind, Interpolant};
 
-/// Number of coefficient vectors per segment.
-pub const N_COEFFS: usize = 4;
+/// Most coefficient vectors per segment (Rodas5P's five).
+pub const MAX_COEFFS: usize = 2 + MAX_DENSE;
 
-/// The interpolant of one RODAS step `[t0, t0 + h]`.
+/// The interpolant of one step `[t0, t0 + h]`.
 #[derive(Debug, Clone)]
 pub struct RodasSegment {
     /// Start of the step.
     pub t0: f64,
     /// Signed step size.
     pub h: f64,
-    /// Coefficients `r1..r4`, component-major blocks of length `n` each.
+    /// [`DenseKind::Rodas`] (4 coefficient vectors) or [`DenseKind::Rodas5p`] (5).
+    pub kind: DenseKind,
+    /// Coefficients `r1..r5`, component-major blocks of length `n` each (the first
+    /// `kind.n_coeffs()` of them in use).
     pub r: Vec<f64>,
+    /// The state's dimension.
+    n: usize,
 }
 
 impl RodasSegment {
-    /// An empty segment for dimension `n`.
-    pub fn new(n: usize) -> Self {
+    /// An empty segment of kind `kind` for dimension `n`.
+    pub fn new(kind: DenseKind, n: usize) -> Self {
         Self {
             t0: 0.0,
             h: 0.0,
-            r: vec![0.0; N_COEFFS * n],
+            kind,
+            r: vec![0.0; MAX_COEFFS * n],
+            n,
         }
     }
 
@@ -40,17 +50,24 @@ impl RodasSegment {
         h: f64,
         y: &[f64],
         y_new: &[f64],
-        u: &[Vec<f64>; N_STAGES],
+        u: &[Vec<f64>; MAX_STAGES],
     ) {
         let n = y.len();
         self.t0 = t0;
         self.h = h;
         let (r1, rest) = self.r.split_at_mut(n);
         let (r2, rest) = rest.split_at_mut(n);
-        let (r3, r4) = rest.split_at_mut(n);
+        let (r3, rest) = rest.split_at_mut(n);
+        let (r4, rest) = rest.split_at_mut(n);
         r1.copy_from_slice(y);
         r2.copy_from_slice(y_new);
-        dense_sums(r3, r4, &tab.dense, u);
+        let s = tab.stages;
+        if tab.n_dense == 2 {
+            dense_sums(r3, r4, &tab.dense, &u[..s]);
+        } else {
+            let r5 = &mut rest[..n];
+            dense_sums3(r3, r4, r5, &tab.dense, &u[..s]);
+        }
     }
 }
 
@@ -61,19 +78,43 @@ impl RodasSegment {
 fn dense_sums(
     q1: &mut [f64],
     q2: &mut [f64],
-    dense: &[[f64; N_STAGES]; 2],
-    u: &[Vec<f64>; N_STAGES],
+    dense: &[[f64; MAX_STAGES]; MAX_DENSE],
+    u: &[Vec<f64>],
 ) {
     let n = q1.len();
-    let u: [&[f64]; N_STAGES] = std::array::from_fn(|j| &u[j][..n]);
     for (i, (a, b)) in q1.iter_mut().zip(q2.iter_mut()).enumerate() {
         let (mut s1, mut s2) = (0.0, 0.0);
         for (j, uj) in u.iter().enumerate() {
-            s1 += dense[0][j] * uj[i];
-            s2 += dense[1][j] * uj[i];
+            let v = uj[..n][i];
+            s1 += dense[0][j] * v;
+            s2 += dense[1][j] * v;
         }
         *a = s1;
         *b = s2;
+    }
+}
+
+/// [`dense_sums`] with a third sum (Rodas5P).
+#[inline(always)]
+fn dense_sums3(
+    q1: &mut [f64],
+    q2: &mut [f64],
+    q3: &mut [f64],
+    dense: &[[f64; MAX_STAGES]; MAX_DENSE],
+    u: &[Vec<f64>],
+) {
+    let n = q1.len();
+    for i in 0..n {
+        let (mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0);
+        for (j, uj) in u.iter().enumerate() {
+            let v = uj[..n][i];
+            s1 += dense[0][j] * v;
+            s2 += dense[1][j] * v;
+            s3 += dense[2][j] * v;
+        }
+        q1[i] = s1;
+        q2[i] = s2;
+        q3[i] = s3;
     }
 }
 
@@ -88,25 +129,37 @@ impl Interpolant for RodasSegment {
     }
     #[inline]
     fn kind(&self) -> DenseKind {
-        DenseKind::Rodas
+        self.kind
     }
     #[inline]
     fn coeffs(&self) -> &[f64] {
-        &self.r
+        &self.r[..self.kind.n_coeffs() * self.n]
     }
     #[inline]
     fn eval_theta(&self, s: f64, out: &mut [f64]) {
-        contro(&self.r, s, out);
+        self.kind.eval(self.coeffs(), s, out);
     }
 }
 
-/// Evaluates one segment's cubic (coefficients `r`, [`N_COEFFS`] blocks of `out.len()`) at the
-/// step fraction `s`, as `rodas.f`'s `CONTRO`.
+/// Evaluates one RODAS segment's cubic (coefficients `r`, 4 blocks of `out.len()`) at the step
+/// fraction `s`, as `rodas.f`'s `CONTRO`.
 #[inline]
 pub(crate) fn contro(r: &[f64], s: f64, out: &mut [f64]) {
     let n = out.len();
     let s1 = 1.0 - s;
     for (i, o) in out.iter_mut().enumerate() {
         *o = r[i] * s1 + s * (r[n + i] + s1 * (r[2 * n + i] + s * r[3 * n + i]));
+    }
+}
+
+/// Evaluates one Rodas5P segment's quartic (coefficients `r`, 5 blocks of `out.len()`) at the
+/// step fraction `s`.
+#[inline]
+pub(crate) fn contro5(r: &[f64], s: f64, out: &mut [f64]) {
+    let n = out.len();
+    let s1 = 1.0 - s;
+    for (i, o) in out.iter_mut().enumerate() {
+        let inner = r[2 * n + i] + s * (r[3 * n + i] + s * r[4 * n + i]);
+        *o = r[i] * s1 + s * (r[n + i] + s1 * inner);
     }
 }

@@ -1,8 +1,11 @@
 //! RODAS: the L-stable, stiffly accurate Rosenbrock method of order 4(3) with a dense output of
-//! order 3 of Hairer & Wanner's `rodas.f` (HNW II, Sec. IV.7 and VI.4), for stiff problems.
+//! order 3 of Hairer & Wanner's `rodas.f` (HNW II, Sec. IV.7 and VI.4), for stiff problems, and
+//! Steinebach's Rodas5P of order 5(4) with a dense output of order 4, the same kind of method
+//! with two more stages, for tighter tolerances. One stepper runs both ([`Rodas`] over a
+//! [`Variant`]).
 //!
-//! * [`tableau`]: the method as data (transformed form), with its structural validation;
-//! * [`step`]: the six stages of one step, [`linalg`]: the LU of `W = I/(h gamma) - J`;
+//! * [`tableau`]: the methods as data (transformed form), with their structural validation;
+//! * [`step`]: the stages of one step, [`linalg`]: the LU of `W = I/(h gamma) - J`;
 //! * [`jacobian`]: `J` and `f_t`, exact from the system or by forward differences;
 //! * [`dense`]: the interpolant of a step (`CONTRO`);
 //! * [`controller`]: `rodas.f`'s step control (Gustafsson's predictive controller);
@@ -26,7 +29,8 @@ use self::dense::RodasSegment;
 use self::handback::Handback;
 use self::jacobian::JacobianWork;
 use self::step::{rodas_step, RodasWork};
-use self::tableau::RODAS;
+use self::tableau::{RodasTableau, RODAS, RODAS5P};
+use super::interpolant::DenseKind;
 use super::method::Method;
 use super::options::Options;
 use super::stats::Stats;
@@ -34,14 +38,39 @@ use super::step::Tolerances;
 use super::stepper::Stepper;
 use super::system::System;
 
-/// Order of the propagated solution.
-pub const ORDER: u32 = 4;
-/// Order of the embedded estimator (the controller's exponent is `1/(q+1) = 1/4`).
-pub const ERROR_ORDER: u32 = 3;
+/// Which Rosenbrock method a [`Rodas`] stepper runs.
+pub(crate) trait Variant: Clone + std::fmt::Debug {
+    /// The coefficients.
+    const TABLEAU: &'static RodasTableau;
+    /// The method's name in the family.
+    const METHOD: Method;
+    /// Its interpolant.
+    const DENSE: DenseKind;
+}
 
-/// The work buffers and interpolant of the RODAS method.
+/// RODAS, `rodas.f`'s method of order 4(3).
 #[derive(Debug, Clone)]
-pub(crate) struct Rodas {
+pub(crate) struct Four;
+
+impl Variant for Four {
+    const TABLEAU: &'static RodasTableau = &RODAS;
+    const METHOD: Method = Method::Rodas;
+    const DENSE: DenseKind = DenseKind::Rodas;
+}
+
+/// Rodas5P, of order 5(4).
+#[derive(Debug, Clone)]
+pub(crate) struct Five;
+
+impl Variant for Five {
+    const TABLEAU: &'static RodasTableau = &RODAS5P;
+    const METHOD: Method = Method::Rodas5p;
+    const DENSE: DenseKind = DenseKind::Rodas5p;
+}
+
+/// The work buffers and interpolant of a Rosenbrock method (RODAS unless said otherwise).
+#[derive(Debug, Clone)]
+pub(crate) struct Rodas<V: Variant = Four> {
     work: RodasWork,
     jac_work: JacobianWork,
     seg: RodasSegment,
@@ -61,24 +90,34 @@ pub(crate) struct Rodas {
     f_new_valid: bool,
     /// In `auto`'s stiff phase, the watch for the end of the stiff stretch (`handback.rs`).
     handback: Option<Handback>,
+    /// In `auto`'s Rodas5P phases: accepted steps left before the fallback probe
+    /// (`phases.rs`, `StiffPair`), and whether it is due.
+    probe_in: Option<u32>,
+    probe_due: bool,
+    variant: std::marker::PhantomData<V>,
 }
 
-impl Rodas {
-    /// From now on (until [`Rodas::unwatch`]), watch each accepted step for the end of a stiff
-    /// stretch, for an explicit method with stability limit `limit` (`handback.rs`); the count
-    /// starts afresh.
-    pub(crate) fn watch(&mut self, limit: f64) {
+impl<V: Variant> Rodas<V> {
+    /// The start of one of `auto`'s stiff phases. With a `limit`, from now on watch each
+    /// accepted step for the end of the stiff stretch, for an explicit method with that
+    /// stability limit (`handback.rs`; the count starts afresh); without, go on to the end.
+    /// With `probe_after`, ask the driver back after that many accepted steps (as for a
+    /// handback; [`Rodas::take_probe`] tells the two apart).
+    pub(crate) fn watch(&mut self, limit: Option<f64>, probe_after: Option<u32>) {
         let n = self.work.f0.len();
-        match self.handback.as_mut() {
+        match (limit, self.handback.as_mut()) {
             // The power iterate is kept: the last phase's Jacobian is a good start.
-            Some(hb) => hb.restart(limit),
-            None => self.handback = Some(Handback::new(limit, n)),
+            (Some(limit), Some(hb)) => hb.restart(limit),
+            (Some(limit), None) => self.handback = Some(Handback::new(limit, n)),
+            (None, _) => self.handback = None,
         }
+        self.probe_in = probe_after;
+        self.probe_due = false;
     }
 
-    /// No watch for the end of a stiff stretch: RODAS goes on to the end.
-    pub(crate) fn unwatch(&mut self) {
-        self.handback = None;
+    /// Whether the driver was asked back for the probe (not for a handback); clears it.
+    pub(crate) fn take_probe(&mut self) -> bool {
+        std::mem::take(&mut self.probe_due)
     }
 
     /// `f` at the current point `(t, y)`, evaluated here if the method does not have it (the
@@ -99,12 +138,12 @@ impl Rodas {
     }
 }
 
-impl Stepper for Rodas {
+impl<V: Variant> Stepper for Rodas<V> {
     type Segment = RodasSegment;
     type Control = PredictiveController;
 
-    const METHOD: Method = Method::Rodas;
-    const ORDER: u32 = ORDER;
+    const METHOD: Method = V::METHOD;
+    const ORDER: u32 = V::TABLEAU.order;
     const STIFF_LIMIT: Option<f64> = None;
     // The cubic dense output loses accuracy on stiff components: restart at step ends.
     const LAND_ON_SWITCHES: bool = true;
@@ -113,18 +152,26 @@ impl Stepper for Rodas {
         Self {
             work: RodasWork::new(n),
             jac_work: JacobianWork::new(n),
-            seg: RodasSegment::new(n),
+            seg: RodasSegment::new(V::DENSE, n),
             f0_valid: false,
             jac_valid: false,
             seg_valid: false,
             f_new: vec![0.0; n],
             f_new_valid: false,
             handback: None,
+            probe_in: None,
+            probe_due: false,
+            variant: std::marker::PhantomData,
         }
     }
 
     fn controller(opts: &Options) -> PredictiveController {
-        PredictiveController::new(opts.safety, opts.min_factor, opts.max_factor, ERROR_ORDER)
+        PredictiveController::new(
+            opts.safety,
+            opts.min_factor,
+            opts.max_factor,
+            V::TABLEAU.error_order,
+        )
     }
 
     #[inline]
@@ -160,7 +207,7 @@ impl Stepper for Rodas {
         }
         self.seg_valid = false;
         stats.n_lu += 1;
-        let (err, n_rhs) = rodas_step(sys, &RODAS, t, y, h, w, tol);
+        let (err, n_rhs) = rodas_step(sys, V::TABLEAU, t, y, h, w, tol);
         stats.n_rhs += n_rhs;
         // For a system with switching surfaces, evaluated now rather than at the start of the
         // next step (the same count when the step is taken; one more than rodas.f at the end
@@ -188,13 +235,17 @@ impl Stepper for Rodas {
         if let (Some(hb), true) = (self.handback.as_mut(), self.jac_valid) {
             hb.observe(h, &self.work.jac);
         }
+        if let Some(left) = self.probe_in {
+            self.probe_in = left.checked_sub(1).filter(|&k| k > 0);
+            self.probe_due = self.probe_in.is_none();
+        }
         // L-stable: no stability limit, nothing to test.
         None
     }
 
     #[inline]
     fn hands_back(&self) -> bool {
-        self.handback.as_ref().is_some_and(Handback::due)
+        self.probe_due || self.handback.as_ref().is_some_and(Handback::due)
     }
 
     #[inline]
@@ -214,7 +265,7 @@ impl Stepper for Rodas {
             return;
         }
         let w = &self.work;
-        self.seg.build(&RODAS, t, h, y, &w.y_new, &w.u);
+        self.seg.build(V::TABLEAU, t, h, y, &w.y_new, &w.u);
         self.seg_valid = true;
     }
 

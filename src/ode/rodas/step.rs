@@ -1,21 +1,23 @@
-//! One RODAS step as a free function: the factorisation of `W = I/(h gamma) - J`, the six stages
-//! of `rodas.f`'s `ROSCOR`, the new solution and its error estimate.
+//! One step of a Rosenbrock method of the family as a free function: the factorisation of
+//! `W = I/(h gamma) - J`, the stages as in `rodas.f`'s `ROSCOR` (six for RODAS, eight for
+//! Rodas5P), the new solution and its error estimate.
 //!
 //! The Jacobian is evaluated once per step at `(t, y)` and kept across rejected attempts from the
 //! same point, as in `rodas.f` (a rejection changes `h`, hence `W`, not `J`); `W` is factored
-//! anew for every attempt. Per attempt: one LU, six solves, five evaluations (plus `f(t, y)`
+//! anew for every attempt. Per attempt: one LU, `s` solves, `s - 1` evaluations (plus `f(t, y)`
 //! once per step, since a Rosenbrock method has no FSAL stage).
 
 use super::linalg::WMatrix;
-use super::tableau::{RodasTableau, N_STAGES};
+use super::tableau::{RodasTableau, MAX_STAGES};
 use crate::ode::step::Tolerances;
 use crate::ode::system::System;
 
 /// Reusable buffers of one step.
 #[derive(Debug, Clone)]
 pub struct RodasWork {
-    /// The stages `u_1..u_6` (`AK1..AK6` of `rodas.f`); `u_6` is the error estimate.
-    pub u: [Vec<f64>; N_STAGES],
+    /// The stages `u_1..u_s` (`AK1..AK6` of `rodas.f`); the last is the error estimate. The
+    /// buffers beyond the method's `s` are unused.
+    pub u: [Vec<f64>; MAX_STAGES],
     /// `f(t, y)` at the step start (`DY1`).
     pub f0: Vec<f64>,
     /// `df/dy` at the step start, row-major.
@@ -54,7 +56,7 @@ const FIXED: usize = 16;
 /// Attempts a step of size `h` from `(t, y)` with `work.f0`, `work.jac`, `work.fx` set at
 /// `(t, y)` and `work.w` loaded with `work.jac` ([`WMatrix::load`]). Returns the error norm (RMS
 /// of `u_6 / sk`, `sk = atol + rtol max(|y|, |y_new|)`, as `rodas.f`), or infinity if `W` is
-/// singular, and the number of evaluations made (five, or none for a singular `W`).
+/// singular, and the number of evaluations made (`s - 1`, or none for a singular `W`).
 pub fn rodas_step<S: System + ?Sized>(
     sys: &S,
     tab: &RodasTableau,
@@ -119,8 +121,9 @@ fn stages<S: System + ?Sized>(
     if !w.factor_loaded(1.0 / (h * tab.gamma)) {
         return (f64::INFINITY, 0);
     }
-    let mut c_h = [[0.0; N_STAGES]; N_STAGES];
-    for (s, (row, c)) in c_h.iter_mut().zip(&tab.c).enumerate() {
+    let n_stages = tab.stages;
+    let mut c_h = [[0.0; MAX_STAGES]; MAX_STAGES];
+    for (s, (row, c)) in c_h[..n_stages].iter_mut().zip(&tab.c).enumerate() {
         for (q, &cj) in row[..s].iter_mut().zip(&c[..s]) {
             *q = cj / h;
         }
@@ -129,7 +132,7 @@ fn stages<S: System + ?Sized>(
     let fx = &fx[..n];
     let y_stage = &mut y_stage[..n];
     let mut n_rhs = 0;
-    for (s, c_h_s) in c_h.iter().enumerate() {
+    for (s, c_h_s) in c_h[..n_stages].iter().enumerate() {
         let (done, rest) = u.split_at_mut(s);
         let us = &mut rest[0][..n];
         if s == 0 {
@@ -160,8 +163,8 @@ fn stages<S: System + ?Sized>(
         }
         w.solve(us);
     }
-    // Stiffly accurate: the last stage's argument is the embedded solution, y1 = that + u_6.
-    let est = &u[N_STAGES - 1][..n];
+    // Stiffly accurate: the last stage's argument is the embedded solution, y1 = that + u_s.
+    let est = &u[n_stages - 1][..n];
     let y_new = &mut y_new[..n];
     let (atol, rtol) = (&tol.atol[..n], &tol.rtol[..n]);
     let mut overflow = false;
