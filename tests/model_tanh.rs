@@ -127,3 +127,42 @@ fn agrees_with_the_c_library_on_a_dense_grid() {
     }
     eprintln!("worst {worst} ulp from the C library");
 }
+
+#[test]
+fn tanh_over_is_tanh_divided_within_five_ulp_and_the_quotient_when_saturated() {
+    // `Real::tanh_over(x, d)` fuses the kernel's division with the one by `d`. The oracle: the
+    // sixty-digit `tanh(x)` divided by `d` (one more rounding, so 1 ulp is the table's).
+    let text = include_str!("data/tanh_reference.txt");
+    let mut worst: f64 = 0.0;
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|w| w.parse().unwrap())
+            .collect();
+        let (x, t) = (v[0], v[1]);
+        for d in [1.0, 1.000_000_3, 1.37, 2.5, 7.9e3] {
+            let (got, expected) = (<f64 as Real>::tanh_over(x, d), t / d);
+            let e = ulps(got, expected);
+            assert!(
+                e <= MAX_ULPS + 2.0,
+                "tanh_over({x:e}, {d}) = {got:e}, want {expected:e} ({e} ulp)"
+            );
+            worst = worst.max(e);
+            if x.abs() >= TANH_SATURATED {
+                // The slip bits of the event-driven law: +-(1 / d).
+                assert_eq!(got.to_bits(), (1.0 / d).copysign(x).to_bits());
+            }
+        }
+    }
+    for x in [TANH_SATURATED, 20.5, 1e3, 1e300, f64::INFINITY] {
+        for (v, d) in [(x, 1.3), (-x, 1.3), (x, 1.0)] {
+            let got = <f64 as Real>::tanh_over(v, d);
+            assert_eq!(
+                got.to_bits(),
+                (1.0 / d).copysign(v).to_bits(),
+                "tanh_over({v}, {d})"
+            );
+        }
+    }
+    eprintln!("tanh_over: worst {worst} ulp");
+}

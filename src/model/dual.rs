@@ -200,6 +200,19 @@ impl<const N: usize> Real for Dual<N> {
     }
 
     #[inline(always)]
+    fn tanh_over(self, den: Self) -> Self {
+        // The f64 path's value (the same bits); (tanh(x) / d)' = ((1 - tanh^2) x' - q d') / d.
+        let q = tanh::tanh_over(self.v, den.v);
+        let t = tanh::tanh(self.v);
+        let (slope, inv) = (1.0 - t * t, 1.0 / den.v);
+        let mut d = self.d;
+        for (di, ri) in d.iter_mut().zip(den.d) {
+            *di = (slope * *di - q * ri) * inv;
+        }
+        Self { v: q, d }
+    }
+
+    #[inline(always)]
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.chain(r, 0.5 / r)

@@ -217,7 +217,10 @@ pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) ->
 #[inline(always)]
 fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, inv_eps: f64) -> T {
     if n.value() > 0.0 {
-        kinetic_friction(n * (v_rel * inv_eps).tanh(), v_rel.abs(), mu_st, delta)
+        // N mu_st tanh(v/eps) / (1 + delta |v|): in slip (tanh saturated) the bits of
+        // `kinetic_friction(+-N, ...)`, (N mu_st) (1 / (1 + delta |v|)) signed; in stick one
+        // division for both quotients (`Real::tanh_over`).
+        n * mu_st * (v_rel * inv_eps).tanh_over(v_rel.abs() * delta + 1.0)
     } else {
         T::constant(0.0)
     }

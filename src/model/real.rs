@@ -56,6 +56,11 @@ pub trait Real:
     }
     /// Hyperbolic tangent.
     fn tanh(self) -> Self;
+    /// `tanh(self) / d`, the friction law's speed factor `tanh(v_rel / eps) / (1 + delta
+    /// |v_rel|)` (Eq. (3)). For `f64` where `tanh` has saturated it is `+-(1 / d)`, the bits
+    /// of the event-driven law's slip; below saturation the quotient of `tanh`'s kernel and
+    /// this one are one division ([`crate::model::tanh::tanh_over_below`]).
+    fn tanh_over(self, d: Self) -> Self;
     /// Square root.
     fn sqrt(self) -> Self;
     /// Absolute value.
@@ -101,6 +106,11 @@ impl Real for f64 {
     #[inline(always)]
     fn tanh(self) -> Self {
         tanh::tanh(self)
+    }
+
+    #[inline(always)]
+    fn tanh_over(self, d: Self) -> Self {
+        tanh::tanh_over(self, d)
     }
 
     #[inline(always)]

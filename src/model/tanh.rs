@@ -67,10 +67,39 @@ pub fn tanh(x: f64) -> f64 {
     }
 }
 
+/// `tanh(x) / d` (`d` positive and finite): `+-(1 / d)` beyond [`TANH_SATURATED`], as
+/// `tanh(x) * (1 / d)` with `tanh = +-1`; below it [`tanh_over_below`].
+#[inline(always)]
+pub fn tanh_over(x: f64, d: f64) -> f64 {
+    if x.abs() >= TANH_SATURATED {
+        (1.0 / d).copysign(x)
+    } else {
+        tanh_over_below(x, d)
+    }
+}
+
+/// `tanh(x) / d` for `|x| < TANH_SATURATED` as `e / ((e + 2) d)`, `e = expm1(2|x|)`, the sign of
+/// `x` put back: the division of [`tanh_below`] and the one by `d` in one. In the stick phases
+/// of the paper's model both blocks' friction laws are evaluated here, and the divider is the
+/// one unit of the core that both `tanh` quotients and both kinetic coefficients' reciprocals
+/// queue for. Within 4 ulp of `tanh(x) / d` correctly rounded (`tests/model_tanh.rs`).
+#[inline(always)]
+pub fn tanh_over_below(x: f64, d: f64) -> f64 {
+    let em = expm1_2abs(x);
+    (em / ((em + 2.0) * d)).copysign(x)
+}
+
 /// `tanh x` for `|x| < 354` (where `2^k` stays finite); the caller answers the saturated
 /// arguments (`+-1`). NaN gives NaN, and signed zeros keep their sign.
 #[inline(always)]
 pub fn tanh_below(x: f64) -> f64 {
+    let em = expm1_2abs(x);
+    (em / (em + 2.0)).copysign(x)
+}
+
+/// `expm1(2 |x|)` for `|x| < 354`.
+#[inline(always)]
+fn expm1_2abs(x: f64) -> f64 {
     let a = x.abs();
     let y = a + a;
     // k = round(y / ln 2); y >= 0 is far below 2^51.
@@ -79,8 +108,7 @@ pub fn tanh_below(x: f64) -> f64 {
     let em_r = expm1_reduced(r);
     // 2^k from its exponent bits; k is a small non-negative integer here.
     let scale = f64::from_bits(((kf as i64 + 1023) as u64) << 52);
-    let em = scale * em_r + (scale - 1.0);
-    (em / (em + 2.0)).copysign(x)
+    scale * em_r + (scale - 1.0)
 }
 
 /// `expm1 r` for `|r| <= ln(2)/2`: `r + r^2 q(r)` with the degree-11 polynomial `q` in Estrin's
