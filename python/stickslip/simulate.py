@@ -254,7 +254,10 @@ def simulate(
         runs such as the ``tanh`` model's stick phases (``nfev``, ``njev``, ``nlu`` count its
         work). ``"rodas5p"``: Steinebach's Rodas5P (2023), the same kind of method of order 5
         with a dense output of order 4, for stiff runs at ``rtol <= 1e-5`` (on the Fig. 11 case
-        at equal error about 1.5 times as fast as RODAS at ``rtol = 1e-8``). ``"auto"``: DOPRI5,
+        at equal error about 1.5 times as fast as RODAS at ``rtol = 1e-8``); its steps collapse
+        where the right-hand side is far from linear on the scale of a step (``eps = 1e-8``,
+        where ``tanh`` changes over a sliding speed of ten times ``atol``), and RODAS or
+        ``"auto"`` is the choice there. ``"auto"``: DOPRI5,
         continued by a Rosenbrock method (RODAS, or Rodas5P at ``rtol <= 1e-5``) from the point
         where the stiffness test finds it held back by stability
         (``solution.stats.switched_at``): Hairer's test on every step, sharpened every 50th

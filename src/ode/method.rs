@@ -8,7 +8,9 @@
 //!   (HNW II, Sec. VI.4), for stiff problems such as the paper's `tanh(v/eps)` friction in
 //!   stick phases.
 //! * [`Method::Rodas5p`]: Steinebach's Rodas5P (2023), L-stable, of order 5(4) with a dense
-//!   output of order 4, the same kind of method at tighter tolerances.
+//!   output of order 4, the same kind of method at tighter tolerances. Its larger coefficients
+//!   make its steps collapse where the right-hand side is far from linear on the scale of a
+//!   step (the paper's model at `eps = 1e-8`), where RODAS copes (`phases.rs`, `StiffPair`).
 //! * [`Method::Auto`]: at moderate tolerances DOPRI5, continued by a Rosenbrock method (RODAS,
 //!   or Rodas5P at `rtol <= 1e-5`: [`AUTO_RODAS5P_RTOL`]; RODAS wherever Rodas5P's steps
 //!   collapse, `phases.rs`, `StiffPair`) from the point where the stiffness test says the
