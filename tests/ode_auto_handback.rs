@@ -7,7 +7,7 @@ mod common;
 
 use common::{fig11_params, max_abs_diff, method_options as opts};
 use stickslip::model::{StickSlip, N_STATES};
-use stickslip::ode::{Method, Options, Output, Solution, Status, System};
+use stickslip::ode::{DenseKind, Method, Options, Output, Solution, Status, System};
 
 fn times(t_end: f64, n: usize) -> Output {
     Output::Times((0..=n).map(|i| t_end * i as f64 / n as f64).collect())
@@ -84,11 +84,14 @@ fn auto_keeps_rodas_to_the_end_at_loose_tolerances() {
 /// gone, `y' = cos t` (not stiff).
 struct Release {
     eps: f64,
+    /// When `k` falls (3 s unless said otherwise), and how fast (20 /s).
+    at: f64,
+    rate: f64,
 }
 
 impl Release {
-    fn k(t: f64) -> f64 {
-        2.0 / (1.0 + (20.0 * (t - 3.0)).exp())
+    fn k(&self, t: f64) -> f64 {
+        2.0 / (1.0 + (self.rate * (t - self.at)).exp())
     }
 }
 
@@ -97,18 +100,22 @@ impl System for Release {
         1
     }
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        dydt[0] = t.cos() - Self::k(t) * (y[0] / self.eps).tanh();
+        dydt[0] = t.cos() - self.k(t) * (y[0] / self.eps).tanh();
     }
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) -> bool {
         let th = (y[0] / self.eps).tanh();
-        jac[0] = -Self::k(t) / self.eps * (1.0 - th * th);
+        jac[0] = -self.k(t) / self.eps * (1.0 - th * th);
         true
     }
 }
 
 #[test]
 fn a_problem_that_stops_being_stiff_is_handed_back_once() {
-    let sys = Release { eps: 1e-4 };
+    let sys = Release {
+        eps: 1e-4,
+        at: 3.0,
+        rate: 20.0,
+    };
     let (span, out) = ((0.0, 10.0), times(10.0, 100));
     let run = |o: &Options| common::run(&sys, span, &[0.0], o, &out, &[], false);
     let auto = run(&opts(Method::Auto, 1e-7, 1e-10));
@@ -146,4 +153,54 @@ fn method_rodas_never_hands_back() {
     assert_eq!(rodas.stats.switched_at, None);
     // Every accepted step is RODAS's: one Jacobian each.
     assert_eq!(rodas.stats.n_jac, rodas.stats.n_accepted);
+}
+
+#[test]
+fn a_handback_inside_the_comparison_of_the_two_rosenbrock_methods_stays_accurate() {
+    // A release soon after the first handover (k drops to 0 within 1e-5 s): the stiff stretch
+    // ends while auto's first stiff phase is still comparing Rodas5P and RODAS (20 accepted
+    // steps of each, phases.rs, StiffPair), for most of these times inside RODAS's window
+    // (measured: 20 Rodas5P steps, then 10 RODAS steps and the handback). The explicit method
+    // continues from f at the handback's point. (Handing it f at the window's start instead, a
+    // bug fixed with this test, moved the errors here by less than 1e-7: this problem's f
+    // changes too little over the window for the test to tell.)
+    let mut inside = 0;
+    for at in [0.02, 0.03, 0.04, 0.05, 0.06] {
+        let sys = Release {
+            eps: 1e-4,
+            at,
+            rate: 1e5,
+        };
+        let (span, out) = ((0.0, 4.0), times(4.0, 40));
+        let auto = common::run(
+            &sys,
+            span,
+            &[0.0],
+            &opts(Method::Auto, 1e-7, 1e-10),
+            &out,
+            &[],
+            true,
+        );
+        let reference = common::run(
+            &sys,
+            span,
+            &[0.0],
+            &opts(Method::Dop853, 1e-12, 1e-14),
+            &out,
+            &[],
+            false,
+        );
+        assert_eq!(auto.outcome, Ok(Status::Finished));
+        assert_eq!(auto.stats.n_handbacks, 1, "{}", auto.stats);
+        let kinds = auto.dense.as_ref().unwrap().kinds();
+        let count = |k: DenseKind| kinds.iter().filter(|&&x| x == k).count();
+        let (five, four) = (count(DenseKind::Rodas5p), count(DenseKind::Rodas));
+        if five == 20 && four > 0 && four < 20 {
+            inside += 1;
+        }
+        let e = max_abs_diff(&auto.y, &reference.y);
+        eprintln!("release at {at}: Rodas5P {five}, RODAS {four} steps; error {e:.1e}");
+        assert!(e < 1e-5, "release at {at}: error {e:e}");
+    }
+    assert!(inside >= 2, "only {inside} handbacks inside RODAS's window");
 }

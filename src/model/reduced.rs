@@ -20,7 +20,6 @@
 use std::array;
 
 use super::dual::Dual;
-use super::forces::kinetic_friction;
 use super::params::{ParamError, Params};
 use super::parts::{Layout, Parts, PartsError};
 use super::real::Real;
@@ -386,12 +385,10 @@ impl ReducedModel {
         self.rhs_with(y, dydt, |i, f| {
             let s = &self.sides[i];
             if s.friction && f.normal.value() > 0.0 {
-                let ffr = kinetic_friction(
-                    f.normal * (f.v_rel * (1.0 / self.eps)).tanh(),
-                    f.v_rel.abs(),
-                    s.mu_st,
-                    s.delta,
-                );
+                // As the full model's `friction` (forces.rs), for the same bits.
+                let speed_factor =
+                    (f.v_rel * (1.0 / self.eps)).tanh_over(f.v_rel.abs() * s.delta + 1.0);
+                let ffr = f.normal * s.mu_st * speed_factor;
                 (f.horizontal + ffr) * (1.0 / s.mass)
             } else {
                 f.horizontal * (1.0 / s.mass)

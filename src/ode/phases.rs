@@ -311,8 +311,15 @@ impl<S: System + ?Sized> Run<'_, S> {
         stiff.four.watch(limit, Some(COMPARISON_STEPS));
         let h = match self.rosenbrock(&mut stiff.four, h, &mut *interrupt) {
             StiffEnd::Probe(h) => h,
-            // The next phase starts with Rodas5P again, and compares.
-            end => return end,
+            end => {
+                // The next phase starts with Rodas5P again, and compares; meanwhile the
+                // handback takes `f` here from Rodas5P, which must not hand over its own of
+                // the window's start.
+                let f0 = stiff.four.f0_at(self.sys, self.t, &self.y, &mut self.stats);
+                stiff.five.f0_mut().copy_from_slice(f0);
+                stiff.five.restart();
+                return end;
+            }
         };
         stiff.compare = false;
         let (five, four) = ((t1 - t0).abs(), (self.t - t1).abs());
