@@ -243,8 +243,8 @@ impl<S: System + ?Sized> Run<'_, S> {
     /// [`super::method::AUTO_HANDBACK_RTOL`], until the stiff method hands the run back
     /// (`rodas/handback.rs`): then `Ok` with the next step, `m` holding `f` at the current
     /// point. The explicit method's stiff span ends here (its steps are no longer limited by
-    /// stability); the first switch and every handback are recorded in the statistics. A
-    /// Rodas5P phase is probed once for its fallback to RODAS ([`StiffPair`]).
+    /// stability); the first switch and every handback are recorded in the statistics. Until
+    /// the comparison of [`StiffPair`] is made, a phase begins with it.
     fn stiff_phase<M: Stepper>(
         &mut self,
         stiff: &mut StiffPair,

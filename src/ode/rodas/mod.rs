@@ -90,8 +90,8 @@ pub(crate) struct Rodas<V: Variant = Four> {
     f_new_valid: bool,
     /// In `auto`'s stiff phase, the watch for the end of the stiff stretch (`handback.rs`).
     handback: Option<Handback>,
-    /// In `auto`'s Rodas5P phases: accepted steps left before the fallback probe
-    /// (`phases.rs`, `StiffPair`), and whether it is due.
+    /// In the comparison windows of `auto` (`phases.rs`, `StiffPair`): accepted steps left
+    /// before the driver is asked back, and whether it is.
     probe_in: Option<u32>,
     probe_due: bool,
     variant: std::marker::PhantomData<V>,
