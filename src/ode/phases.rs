@@ -120,7 +120,7 @@ enum StiffEnd {
     /// The stiff method handed the run back; the explicit method continues with this step.
     HandedBack(f64),
     /// The method has taken the steps it was asked for; it would continue with this step.
-    Probe(f64),
+    WindowEnd(f64),
 }
 
 impl<S: System + ?Sized> Run<'_, S> {
@@ -218,8 +218,7 @@ impl<S: System + ?Sized> Run<'_, S> {
 
     /// A trial step: from the current point, whose derivative is `f0`, one attempt of the
     /// Rosenbrock method `rodas` with step `h` (the trial of [`Run::auto_tight`],
-    /// [`HANDOVER_STEP_RATIO`] times the explicit method's next step, and the fallback probe of
-    /// [`StiffPair`]). Returns `h` if the attempt passes the error test, `None` if not or if the
+    /// [`HANDOVER_STEP_RATIO`] times the explicit method's next step). Returns `h` if the attempt passes the error test, `None` if not or if the
     /// span's end, `max_step` or the system's step limit leave no room for it (the method could
     /// then save fewer steps than the trial asks). The attempt's work is counted; its `f0` and
     /// Jacobian are those of the method's first step if it takes over.
@@ -278,7 +277,7 @@ impl<S: System + ?Sized> Run<'_, S> {
                 m.f0_mut().copy_from_slice(f0);
                 Ok(h)
             }
-            StiffEnd::Probe(_) => unreachable!("a phase ends in a handback or with the run"),
+            StiffEnd::WindowEnd(_) => unreachable!("a phase ends in a handback or with the run"),
         }
     }
 
@@ -296,7 +295,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         let t0 = self.t;
         stiff.five.watch(limit, Some(COMPARISON_STEPS));
         let h = match self.rosenbrock(&mut stiff.five, h, &mut *interrupt) {
-            StiffEnd::Probe(h) => h,
+            StiffEnd::WindowEnd(h) => h,
             end => return end,
         };
         let (t1, f0) = (
@@ -310,7 +309,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         stiff.four.restart();
         stiff.four.watch(limit, Some(COMPARISON_STEPS));
         let h = match self.rosenbrock(&mut stiff.four, h, &mut *interrupt) {
-            StiffEnd::Probe(h) => h,
+            StiffEnd::WindowEnd(h) => h,
             end => {
                 // The next phase starts with Rodas5P again, and compares; meanwhile the
                 // handback takes `f` here from Rodas5P, which must not hand over its own of
@@ -337,8 +336,8 @@ impl<S: System + ?Sized> Run<'_, S> {
     }
 
     /// The Rosenbrock method `rodas` from the current point with first step `h` and a fresh
-    /// controller, until the run ends, the method hands the run back or its fallback probe is
-    /// due.
+    /// controller, until the run ends, the method hands the run back or its comparison window
+    /// is over.
     fn rosenbrock<V: Variant>(
         &mut self,
         rodas: &mut Rodas<V>,
@@ -348,7 +347,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         let control = self.opts.with_step_control_of(V::METHOD);
         match self.integrate(rodas, Rodas::<V>::controller(&control), h, false, interrupt) {
             Phase::Done(outcome) => StiffEnd::Done(outcome),
-            Phase::NonStiff { h } if rodas.take_probe() => StiffEnd::Probe(h),
+            Phase::NonStiff { h } if rodas.take_window_end() => StiffEnd::WindowEnd(h),
             Phase::NonStiff { h } => StiffEnd::HandedBack(h),
             Phase::Stiff { .. } => unreachable!("a Rosenbrock method does not test for stiffness"),
         }

@@ -91,9 +91,8 @@ pub(crate) struct Rodas<V: Variant = Four> {
     /// In `auto`'s stiff phase, the watch for the end of the stiff stretch (`handback.rs`).
     handback: Option<Handback>,
     /// In the comparison windows of `auto` (`phases.rs`, `StiffPair`): accepted steps left
-    /// before the driver is asked back, and whether it is.
-    probe_in: Option<u32>,
-    probe_due: bool,
+    /// before the driver is asked back (`Some(0)`: the window is over).
+    window_left: Option<u32>,
     variant: std::marker::PhantomData<V>,
 }
 
@@ -101,9 +100,9 @@ impl<V: Variant> Rodas<V> {
     /// The start of one of `auto`'s stiff phases. With a `limit`, from now on watch each
     /// accepted step for the end of the stiff stretch, for an explicit method with that
     /// stability limit (`handback.rs`; the count starts afresh); without, go on to the end.
-    /// With `probe_after`, ask the driver back after that many accepted steps (as for a
-    /// handback; [`Rodas::take_probe`] tells the two apart).
-    pub(crate) fn watch(&mut self, limit: Option<f64>, probe_after: Option<u32>) {
+    /// With `window`, ask the driver back after that many accepted steps (as for a
+    /// handback; [`Rodas::take_window_end`] tells the two apart).
+    pub(crate) fn watch(&mut self, limit: Option<f64>, window: Option<u32>) {
         let n = self.work.f0.len();
         match (limit, self.handback.as_mut()) {
             // The power iterate is kept: the last phase's Jacobian is a good start.
@@ -111,13 +110,17 @@ impl<V: Variant> Rodas<V> {
             (Some(limit), None) => self.handback = Some(Handback::new(limit, n)),
             (None, _) => self.handback = None,
         }
-        self.probe_in = probe_after;
-        self.probe_due = false;
+        self.window_left = window;
     }
 
-    /// Whether the driver was asked back for the probe (not for a handback); clears it.
-    pub(crate) fn take_probe(&mut self) -> bool {
-        std::mem::take(&mut self.probe_due)
+    /// Whether the driver was asked back because the window is over (not for a handback);
+    /// clears it.
+    pub(crate) fn take_window_end(&mut self) -> bool {
+        let over = self.window_left == Some(0);
+        if over {
+            self.window_left = None;
+        }
+        over
     }
 
     /// `f` at the current point `(t, y)`, evaluated here if the method does not have it (the
@@ -159,8 +162,7 @@ impl<V: Variant> Stepper for Rodas<V> {
             f_new: vec![0.0; n],
             f_new_valid: false,
             handback: None,
-            probe_in: None,
-            probe_due: false,
+            window_left: None,
             variant: std::marker::PhantomData,
         }
     }
@@ -235,9 +237,8 @@ impl<V: Variant> Stepper for Rodas<V> {
         if let (Some(hb), true) = (self.handback.as_mut(), self.jac_valid) {
             hb.observe(h, &self.work.jac);
         }
-        if let Some(left) = self.probe_in {
-            self.probe_in = left.checked_sub(1).filter(|&k| k > 0);
-            self.probe_due = self.probe_in.is_none();
+        if let Some(left) = self.window_left.as_mut() {
+            *left = left.saturating_sub(1);
         }
         // L-stable: no stability limit, nothing to test.
         None
@@ -245,7 +246,7 @@ impl<V: Variant> Stepper for Rodas<V> {
 
     #[inline]
     fn hands_back(&self) -> bool {
-        self.probe_due || self.handback.as_ref().is_some_and(Handback::due)
+        self.window_left == Some(0) || self.handback.as_ref().is_some_and(Handback::due)
     }
 
     #[inline]
