@@ -11,8 +11,8 @@
 use super::params::Params;
 use super::real::Real;
 use super::state::{
-    DX1, DX1_DOT, DX2, DX2_DOT, N_DOF, PHI1, PHI2, THETA1, THETA1_DOT, THETA2, THETA2_DOT, X1,
-    X1_DOT, X2, X2_DOT,
+    DX1, DX1_DOT, DX2, DX2_DOT, N_DOF, N_STATES, PHI1, PHI2, THETA1, THETA1_DOT, THETA2,
+    THETA2_DOT, X1, X1_DOT, X2, X2_DOT,
 };
 use super::trig;
 
@@ -385,19 +385,48 @@ pub fn normal_forces(p: &Params, y: &[f64]) -> [f64; 2] {
 /// If `y` or `f` has fewer than 16 components.
 #[inline]
 pub fn normal_forces_with_rates(p: &Params, y: &[f64], f: &[f64]) -> ([f64; 2], [f64; 2]) {
+    // One length check for each vector, then the two blocks written out (through a closure
+    // with the indices as arguments, every access was checked: 330 instructions a call).
+    let y: &[f64; N_STATES] = y[..N_STATES]
+        .try_into()
+        .expect("a state of N_STATES components");
+    let f: &[f64; N_STATES] = f[..N_STATES]
+        .try_into()
+        .expect("a derivative of N_STATES components");
     let [trig1, trig2] = trig::sin_cos2(y[PHI1], y[PHI2]);
-    let one = |m: f64, k: f64, c: f64, lx: f64, kp: f64, cp: f64, [th, dx, phi]: [usize; 3]| {
-        let (th_dot, dx_dot, phi_dot) = (y[th + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
-        let (sin, cos) = if phi == PHI1 { trig1 } else { trig2 };
-        let t = tension(kp, cp, y[dx], dx_dot);
-        let n = m * p.g + p_y(k, c, lx, y[th], th_dot) + t * cos;
-        let t_dot = tension(kp, cp, dx_dot, f[dx + N_DOF]);
-        let rate = p_y(k, c, lx, th_dot, f[th + N_DOF]) + t_dot * cos - t * sin * phi_dot;
-        (n, rate)
-    };
-    let (n1, r1) = one(p.M1, p.k1y, p.c1y, p.l1x, p.kp1, p.cp1, [THETA1, DX1, PHI1]);
-    let (n2, r2) = one(p.M2, p.k2y, p.c2y, p.l2x, p.kp2, p.cp2, [THETA2, DX2, PHI2]);
+    let (n1, r1) = normal_with_rate(
+        [p.M1 * p.g, p.k1y, p.c1y, p.l1x, p.kp1, p.cp1],
+        [THETA1, DX1, PHI1],
+        trig1,
+        y,
+        f,
+    );
+    let (n2, r2) = normal_with_rate(
+        [p.M2 * p.g, p.k2y, p.c2y, p.l2x, p.kp2, p.cp2],
+        [THETA2, DX2, PHI2],
+        trig2,
+        y,
+        f,
+    );
     ([n1, n2], [r1, r2])
+}
+
+/// `N_i` and `dN_i/dt` of [`normal_forces_with_rates`] for one block: `[M_i g, k_iy, c_iy,
+/// l_ix, k_pi, c_pi]`, the indices of `theta_i`, `dx_i`, `phi_i`, and `(sin, cos)` of `phi_i`.
+#[inline(always)]
+fn normal_with_rate(
+    [mg, k, c, lx, kp, cp]: [f64; 6],
+    [th, dx, phi]: [usize; 3],
+    (sin, cos): (f64, f64),
+    y: &[f64; N_STATES],
+    f: &[f64; N_STATES],
+) -> (f64, f64) {
+    let (th_dot, dx_dot, phi_dot) = (y[th + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
+    let t = tension(kp, cp, y[dx], dx_dot);
+    let n = mg + p_y(k, c, lx, y[th], th_dot) + t * cos;
+    let t_dot = tension(kp, cp, dx_dot, f[dx + N_DOF]);
+    let rate = p_y(k, c, lx, th_dot, f[th + N_DOF]) + t_dot * cos - t * sin * phi_dot;
+    (n, rate)
 }
 
 /// Normal force `N_i` and non-friction horizontal force `H_i` (see [`Forces::block_forces`]) on

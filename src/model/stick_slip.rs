@@ -140,39 +140,59 @@ pub const APPROACH_FRACTION: f64 = 0.5;
 /// (triangle inequalities), so a step with `speed |h| <= APPROACH_FRACTION |D - rho|` is safe.
 /// Only a receding or passing bob is not limited, so that a state blowing up away from the
 /// body ends in its overflow instead of crawling towards it.
+///
+/// # Panics
+///
+/// If `y` has fewer than 16 components.
 #[inline]
 pub fn bob_step_limit(p: &Params, y: &[f64], h: f64) -> f64 {
-    let bobs = [
-        (p.kappa1, X1, PHI1, DX1, p.l10, p.L1),
-        (p.kappa2, X2, PHI2, DX2, p.l20, p.L2),
-    ];
-    let mut limit = f64::INFINITY;
-    for (kappa, x, phi, dx, l0, depth) in bobs {
-        if kappa == 0.0 {
-            continue;
-        }
-        let rho = l0 + y[dx];
-        let (x_dot, rho_dot, phi_dot) = (y[x + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
-        let speed = x_dot.abs() + rho_dot.abs() + rho.abs() * phi_dot.abs();
-        let r_low = ((y[x] * y[x] + depth * depth).sqrt() - rho).abs();
-        // Safe (or a NaN state, which check_state reports): no limit from this bob.
-        let reach = speed * h.abs();
-        if reach <= APPROACH_FRACTION * r_low || reach.is_nan() {
-            continue;
-        }
-        let (sin, cos) = Real::sin_cos(y[phi]);
-        let (rx, ry) = (y[x] + rho * sin, depth - rho * cos);
-        let (vx, vy) = (
-            x_dot + rho_dot * sin + rho * cos * phi_dot,
-            -rho_dot * cos + rho * sin * phi_dot,
-        );
-        let r = rx.hypot(ry);
-        let approach = -(rx * vx + ry * vy) / r;
-        if approach > 0.0 {
-            limit = limit.min(APPROACH_FRACTION * r / approach);
-        }
+    // One length check for the whole state, then the two bobs written out: as a loop over a
+    // table of the bobs' indices the compiler kept the table on the stack and checked every
+    // index (130 instructions a call, 4 % of a Fig. 5 run).
+    let y: &[f64; N_STATES] = y[..N_STATES]
+        .try_into()
+        .expect("a state of N_STATES components");
+    let one = bob_limit(p.kappa1, [X1, PHI1, DX1], p.l10, p.L1, y, h);
+    let two = bob_limit(p.kappa2, [X2, PHI2, DX2], p.l20, p.L2, y, h);
+    one.min(two)
+}
+
+/// [`bob_step_limit`] of one bob: its pivot `x`, angle `phi` and extension `dx` are at the given
+/// indices of `y`, its spring's rest length is `l0` and its repelling body at depth `depth`.
+#[inline(always)]
+fn bob_limit(
+    kappa: f64,
+    [x, phi, dx]: [usize; 3],
+    l0: f64,
+    depth: f64,
+    y: &[f64; N_STATES],
+    h: f64,
+) -> f64 {
+    if kappa == 0.0 {
+        return f64::INFINITY;
     }
-    limit
+    let rho = l0 + y[dx];
+    let (x_dot, rho_dot, phi_dot) = (y[x + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
+    let speed = x_dot.abs() + rho_dot.abs() + rho.abs() * phi_dot.abs();
+    let r_low = ((y[x] * y[x] + depth * depth).sqrt() - rho).abs();
+    // Safe (or a NaN state, which check_state reports): no limit from this bob.
+    let reach = speed * h.abs();
+    if reach <= APPROACH_FRACTION * r_low || reach.is_nan() {
+        return f64::INFINITY;
+    }
+    let (sin, cos) = Real::sin_cos(y[phi]);
+    let (rx, ry) = (y[x] + rho * sin, depth - rho * cos);
+    let (vx, vy) = (
+        x_dot + rho_dot * sin + rho * cos * phi_dot,
+        -rho_dot * cos + rho * sin * phi_dot,
+    );
+    let r = rx.hypot(ry);
+    let approach = -(rx * vx + ry * vy) / r;
+    if approach > 0.0 {
+        APPROACH_FRACTION * r / approach
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// Whether `y` is a state where Eq. (1)-(5) are defined, whatever the friction law: finite, both

@@ -31,6 +31,7 @@ impl Stepper for Dopri5 {
     const METHOD: Method = Method::Dopri5;
     const ORDER: u32 = DOPRI5.order;
     const STIFF_LIMIT: Option<f64> = Some(STABILITY_LIMIT);
+    const F_NEW_AT_ATTEMPT: bool = true;
 
     fn new(n: usize) -> Self {
         Self {

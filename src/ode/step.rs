@@ -17,7 +17,7 @@ pub struct StepWork {
     pub y_stage: Vec<f64>,
     /// The propagated (order-5) solution at `t + h`.
     pub y_new: Vec<f64>,
-    /// The scaled error estimate `h sum_j e_j k_j[i] / sk_i` of the last step.
+    /// The squared scaled error estimates `(h sum_j e_j k_j[i] / sk_i)^2` of the last step.
     pub err: Vec<f64>,
 }
 
@@ -98,8 +98,10 @@ fn row<const M: usize>(a: &[f64; N_STAGES]) -> [f64; M] {
 fn stage<const M: usize>(y: &[f64], h: f64, w: [f64; M], k: [&Vec<f64>; M], out: &mut [f64]) {
     let n = y.len();
     let k = cut(k, n);
+    assert!(k.iter().all(|kj| kj.len() >= n));
     for (i, (o, yi)) in out[..n].iter_mut().zip(y).enumerate() {
-        *o = yi + h * sum_at(&w, &k, i);
+        // SAFETY: i < n <= k[j].len() for every j (asserted above).
+        *o = yi + h * unsafe { sum_at(&w, &k, i) };
     }
 }
 
@@ -116,13 +118,38 @@ fn cut<const M: usize>(k: [&Vec<f64>; M], n: usize) -> [&[f64]; M] {
 }
 
 /// `w_0 k_0[i] + w_1 k_1[i] + ...`, left to right.
+///
+/// Unchecked: the stage sums and the error estimate are a quarter of the integrator's own
+/// instructions, and with a bounds check on each `k_j[i]` the compiler kept a scalar copy of
+/// every loop for the case where a check fails (the error norm took 430 instructions a call on
+/// 16 components instead of 350; written without indexing, as one pass over the vectors per
+/// term, the run took 10 % more instructions).
+///
+/// # Safety
+///
+/// `i < k[j].len()` for every `j`.
 #[inline(always)]
-fn sum_at<const M: usize>(w: &[f64; M], k: &[&[f64]; M], i: usize) -> f64 {
-    let mut acc = w[0] * k[0][i];
-    for j in 1..M {
-        acc += w[j] * k[j][i];
+unsafe fn sum_at<const M: usize>(w: &[f64; M], k: &[&[f64]; M], i: usize) -> f64 {
+    // SAFETY: the caller guarantees `i < k[j].len()` for every `j`.
+    let at = |j: usize| unsafe { *k[j].get_unchecked(i) };
+    let mut acc = w[0] * at(0);
+    for (j, wj) in w.iter().enumerate().skip(1) {
+        acc += wj * at(j);
     }
     acc
+}
+
+/// `out[i] = w_0 k_0[i] + w_1 k_1[i] + ...`, left to right. The vectors come in as arguments,
+/// so that the compiler knows `out` overlaps none of them (taken from fields of one struct, it
+/// did not: a vector loop behind a run-time overlap test, with a scalar tail).
+#[inline(always)]
+fn weighted_sum<const M: usize>(w: &[f64; M], k: [&[f64]; M], out: &mut [f64]) {
+    let n = out.len();
+    assert!(k.iter().all(|kj| kj.len() >= n));
+    for (i, o) in out.iter_mut().enumerate() {
+        // SAFETY: i < n <= k[j].len() for every j (asserted above).
+        *o = unsafe { sum_at(w, &k, i) };
+    }
 }
 
 /// Componentwise tolerances, expanded once to the dimension so the norm has no branches.
@@ -153,8 +180,8 @@ impl Tolerances {
 
 /// Hairer's error norm of the step: the RMS over components of
 /// `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))` with `err_i = h sum_j e_j k_j[i]`
-/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the scaled errors
-/// `h sum_j e_j k_j[i] / sk_i`.
+/// (`dopri5.f`, label 27; HNW I, Eq. (II.4.11)). `work.err` receives the squared scaled errors
+/// `(h sum_j e_j k_j[i] / sk_i)^2`.
 #[inline]
 pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &Tolerances) -> f64 {
     let n = y.len();
@@ -162,35 +189,29 @@ pub fn error_norm(tab: &Tableau, h: f64, y: &[f64], work: &mut StepWork, tol: &T
     let e = &tab.e;
     // `dopri5.f`'s sum E1 K1 + E3 K3 + ... + E7 K7, skipping its zero weight E2.
     if e[1] == 0.0 {
-        let (w, kk) = (
-            [e[0], e[2], e[3], e[4], e[5], e[6]],
-            [&k[0], &k[2], &k[3], &k[4], &k[5], &k[6]],
-        );
-        let kk = cut(kk, n);
-        for (i, o) in err[..n].iter_mut().enumerate() {
-            *o = sum_at(&w, &kk, i);
-        }
+        let w = [e[0], e[2], e[3], e[4], e[5], e[6]];
+        let kk = cut([&k[0], &k[2], &k[3], &k[4], &k[5], &k[6]], n);
+        weighted_sum(&w, kk, &mut err[..n]);
     } else {
-        let kk = cut(std::array::from_fn(|j| &k[j]), n);
-        for (i, o) in err[..n].iter_mut().enumerate() {
-            *o = sum_at(e, &kk, i);
-        }
+        weighted_sum(e, cut(std::array::from_fn(|j| &k[j]), n), &mut err[..n]);
     }
     let (y, y_new, err) = (&y[..n], &y_new[..n], &mut err[..n]);
     let (rtol, atol) = (&tol.rtol[..n], &tol.atol[..n]);
-    // A component that overflowed would pass the test (err_i / inf = 0): not finite.
-    if y_new.iter().any(|v| v.is_infinite()) {
+    // A component that overflowed would pass the test (err_i / inf = 0): not finite. (An OR
+    // over all components, which vectorises; an early exit does not.)
+    if y_new.iter().fold(false, |acc, v| acc | v.is_infinite()) {
         return f64::INFINITY;
     }
-    // The scaled errors first, in a loop the compiler vectorises (divisions included), then
-    // their squares summed in component order as dopri5.f sums them: in a stability-limited
-    // stretch the steps sit at the edge of err = 1, and a sum in another order (four partial
-    // sums, 0.3 % faster) changed the accept/reject decisions there (test_reference_integrators
-    // in a stiff stick phase).
+    // The scaled errors and their squares first, in a loop the compiler vectorises (divisions
+    // included), then the squares summed in component order as dopri5.f sums them: in a
+    // stability-limited stretch the steps sit at the edge of err = 1, and a sum in another order
+    // (four partial sums, 0.3 % faster) changed the accept/reject decisions there
+    // (test_reference_integrators in a stiff stick phase). `work.err` keeps the squares.
     for i in 0..n {
         let sk = atol[i] + rtol[i] * y[i].abs().max(y_new[i].abs());
-        err[i] = h * err[i] / sk;
+        let scaled = h * err[i] / sk;
+        err[i] = scaled * scaled;
     }
-    let sum = err.iter().fold(0.0, |acc, r| acc + r * r);
+    let sum = err.iter().fold(0.0, |acc, sq| acc + sq);
     (sum / n as f64).sqrt()
 }

@@ -39,6 +39,12 @@ impl<S: System + ?Sized> Run<'_, S> {
         if self.sw_prev.is_empty() || m.y_new().iter().any(|x| !x.is_finite()) {
             return h_next;
         }
+        // Cleared by the Hermite screen from the attempt's two ends, as an accepted step is:
+        // no crossing to aim at, and no interpolant to build and sample (a rejected DOPRI5
+        // attempt on the Fig. 5 case cost 2 000 instructions that way).
+        if M::F_NEW_AT_ATTEMPT && self.screen_switches(m, h, self.t + h).0 {
+            return h_next;
+        }
         let sw = Switches(self.sys);
         m.build_segment(self.t, &self.y, h, false);
         let theta_tol = 1e-6;
@@ -229,8 +235,14 @@ impl<S: System + ?Sized> Run<'_, S> {
                 // With rates at the end, the values computed with them are the scan's end
                 // values too (the same function at the same exact `y_new`).
                 if end_rates {
-                    std::mem::swap(&mut self.sw_prev, &mut self.sw_new);
-                    std::mem::swap(&mut self.sw_rate_prev, &mut self.sw_rate_new);
+                    for (prev, new) in [
+                        (&mut self.sw_prev, &self.sw_new),
+                        (&mut self.sw_rate_prev, &self.sw_rate_new),
+                    ] {
+                        for (p, v) in prev.iter_mut().zip(new.iter()) {
+                            *p = *v;
+                        }
+                    }
                 } else {
                     self.sw_prev.copy_from_slice(self.sw_scan.end_values());
                 }
@@ -268,7 +280,7 @@ impl<S: System + ?Sized> Run<'_, S> {
         StepEnd::Restart
     }
 
-    /// The switching functions and their rates at the end of the accepted step (into `sw_new`,
+    /// The switching functions and their rates at the end of the last attempt (into `sw_new`,
     /// `sw_rate_new`), and whether every function is clear of its surface on the step by the
     /// Hermite screen of `screen.rs`. Returns `(clear, rates_at_end)`; both are `false` when
     /// the system gives no rates, the method has no `f` at the step end, or the screen is off.
@@ -289,14 +301,11 @@ impl<S: System + ?Sized> Run<'_, S> {
         if !rates {
             return (false, false);
         }
-        let clear = (0..self.sw_prev.len()).all(|i| {
-            hermite_clear(
-                self.sw_prev[i],
-                self.sw_new[i],
-                h * self.sw_rate_prev[i],
-                h * self.sw_rate_new[i],
-            )
-        });
+        let values = self.sw_prev.iter().zip(&self.sw_new);
+        let rates = self.sw_rate_prev.iter().zip(&self.sw_rate_new);
+        let clear = values
+            .zip(rates)
+            .all(|((&g0, &g1), (&r0, &r1))| hermite_clear(g0, g1, h * r0, h * r1));
         (clear, true)
     }
 

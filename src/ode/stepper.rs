@@ -91,6 +91,11 @@ pub(crate) trait Stepper {
         None
     }
 
+    /// Whether [`Stepper::f_new`] is that of the last attempt as soon as the attempt is made,
+    /// accepted or not (DOPRI5's FSAL stage), so that a rejected attempt can be screened for
+    /// switching-surface crossings from its ends too. Default `false`.
+    const F_NEW_AT_ATTEMPT: bool = false;
+
     /// Builds the interpolant of the last attempt from `(t, y)` without further evaluations;
     /// `accepted` says whether [`Stepper::accept`] has run for it.
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, accepted: bool);

@@ -95,33 +95,38 @@ pub fn h_lambda(h: f64, y_new: &[f64], y_stage: &[f64], f_new: &[f64], f_stage: 
     // one running sum would be a chain of dependent additions; the order only rounds.
     let n = y_new.len();
     let (y_stage, f_new, f_stage) = (&y_stage[..n], &f_new[..n], &f_stage[..n]);
-    // Partial sum k takes the components i = k mod 4 in increasing order. Written per chunk of
-    // four with constant lane indices, so that the sums stay in registers (with `num[i % 4]`
-    // they went through the stack, one store-to-load forwarding per component).
-    let (mut num, mut den) = ([0.0; 4], [0.0; 4]);
-    let mut add = |k: usize, i: usize| {
-        let (df, dy) = (f_new[i] - f_stage[i], y_new[i] - y_stage[i]);
-        num[k] += df * df;
-        den[k] += dy * dy;
-    };
-    let full = n - n % 4;
-    for c in (0..full).step_by(4) {
-        for k in 0..4 {
-            add(k, c + k);
-        }
-    }
-    for (k, i) in (full..n).enumerate() {
-        add(k, i);
-    }
     let (num, den) = (
-        (num[0] + num[1]) + (num[2] + num[3]),
-        (den[0] + den[1]) + (den[2] + den[3]),
+        squared_distance(f_new, f_stage),
+        squared_distance(y_new, y_stage),
     );
     if den > 0.0 {
         h.abs() * (num / den).sqrt()
     } else {
         0.0
     }
+}
+
+/// `|a - b|^2` in four partial sums, partial sum `k` taking the components `i = k mod 4` in
+/// increasing order (the lanes of one vector register), combined as `(s0 + s1) + (s2 + s3)`.
+/// One function per distance: with both distances in one loop the compiler paired their
+/// components in two-lane registers instead (180 instructions a call on the model's 16 states).
+#[inline]
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len();
+    let b = &b[..n];
+    let full = n - n % 4;
+    let mut sums = [0.0; 4];
+    for (ca, cb) in a[..full].chunks_exact(4).zip(b[..full].chunks_exact(4)) {
+        for k in 0..4 {
+            let d = ca[k] - cb[k];
+            sums[k] += d * d;
+        }
+    }
+    for (k, i) in (full..n).enumerate() {
+        let d = a[i] - b[i];
+        sums[k] += d * d;
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3])
 }
 
 /// Power iterations of [`tangent_h_lambda`].
