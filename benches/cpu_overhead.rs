@@ -1,7 +1,8 @@
 //! Integrator overhead in thread CPU time: `overhead = (run - rhs) / run`, with `run` one whole
 //! 20 s run from the zero state (output at every step, no events) and `rhs` the right-hand side
-//! evaluated at the states that run visited, in the same order. Best of `REPS` for each, so that
-//! what another process does to the caches and the clock counts as little as possible.
+//! evaluated at the states that run visited, in the same order. Best of the repetitions for
+//! each, the timings taken in turn within each repetition, so that what another process does
+//! to the caches and the clock counts as little as possible and alike for all of them.
 //! `cargo bench --bench cpu_overhead`.
 //!
 //! The evaluations are timed two ways:
@@ -128,16 +129,21 @@ fn main() {
             ..options(rtol)
         };
         let (sol, states) = recorded_run(&sys, &opts);
-        let t_run = best(reps, || drop(black_box(run(black_box(&sys), &opts))));
+        // The four timings in turn within each repetition, so that a quiet (or busy) spell of
+        // the machine reaches the run and the evaluations it is compared with alike.
         let mut d = [0.0; N_STATES];
-        let t_rhs = best(reps, || {
-            for y in black_box(&states) {
-                called_rhs(&sys, y, &mut d);
-                black_box(&d);
-            }
-        });
-        let t_chained = best(reps, || chained(&states, |y, d| called_rhs(&sys, y, d)));
-        let t_chain = best(reps, || chained(&states, |y, d| d.copy_from_slice(y)));
+        let [mut t_run, mut t_rhs, mut t_chained, mut t_chain] = [f64::INFINITY; 4];
+        for _ in 0..reps {
+            t_run = t_run.min(best(1, || drop(black_box(run(black_box(&sys), &opts)))));
+            t_rhs = t_rhs.min(best(1, || {
+                for y in black_box(&states) {
+                    called_rhs(&sys, y, &mut d);
+                    black_box(&d);
+                }
+            }));
+            t_chained = t_chained.min(best(1, || chained(&states, |y, d| called_rhs(&sys, y, d))));
+            t_chain = t_chain.min(best(1, || chained(&states, |y, d| d.copy_from_slice(y))));
+        }
         let n = states.len() as f64;
         let t_eval = t_chained - t_chain;
         println!(

@@ -93,6 +93,28 @@ proptest! {
             "jacobian not finite at {y:?}, {p:?}"
         );
     }
+
+    /// The evaluation DOPRI5 makes at each step end, `f` with the normal forces and their rates
+    /// from the same forces, gives bit for bit what `rhs` and then `switches_with_rates` (its own
+    /// sines, cosines and tensions) give: the switch screen sees the same numbers either way.
+    #[test]
+    fn rhs_and_switches_is_rhs_then_switches_with_rates(p in params(), s in states()) {
+        let y = state_for(&p, s);
+        prop_assume!(admissible(&p, &y));
+        let sys = StickSlip::new(p).expect("valid parameters");
+        let (mut f_sep, mut f_fused) = ([0.0; N_STATES], [0.0; N_STATES]);
+        let (mut n_sep, mut r_sep, mut n_fused, mut r_fused) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        sys.rhs(0.0, &y, &mut f_sep);
+        prop_assert!(sys.switches_with_rates(0.0, &y, &f_sep, &mut n_sep, &mut r_sep));
+        prop_assert!(sys.rhs_and_switches(0.0, &y, &mut f_fused, &mut n_fused, &mut r_fused));
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        prop_assert_eq!(bits(&f_fused), bits(&f_sep));
+        prop_assert_eq!(bits(&n_fused), bits(&n_sep), "normal forces at {:?}", y);
+        prop_assert_eq!(bits(&r_fused), bits(&r_sep), "their rates at {:?}", y);
+        let mut n_plain = [0.0; 2];
+        sys.switches(0.0, &y, &mut n_plain);
+        prop_assert_eq!(bits(&n_plain), bits(&n_sep));
+    }
 }
 
 proptest! {

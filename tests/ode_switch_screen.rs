@@ -116,6 +116,18 @@ fn run(p: Params, y0: &[f64], t_end: f64, method: Method, screen: bool) -> (Solu
         inner: StickSlip::new(p).unwrap(),
         switches: Cell::new(0),
     };
+    let sol = solve_with(&sys, y0, t_end, method, screen);
+    (sol, sys.switches.get())
+}
+
+/// The run of `sys` with the options of these tests.
+fn solve_with<S: System>(
+    sys: &S,
+    y0: &[f64],
+    t_end: f64,
+    method: Method,
+    screen: bool,
+) -> Solution {
     let opts = Options {
         method,
         rtol: vec![1e-7],
@@ -125,7 +137,7 @@ fn run(p: Params, y0: &[f64], t_end: f64, method: Method, screen: bool) -> (Solu
         ..Options::default()
     };
     let sol = solve(
-        &sys,
+        sys,
         (0.0, t_end),
         y0,
         &opts,
@@ -136,7 +148,7 @@ fn run(p: Params, y0: &[f64], t_end: f64, method: Method, screen: bool) -> (Solu
     )
     .unwrap();
     assert!(sol.outcome.is_ok(), "{:?}", sol.outcome);
-    (sol, sys.switches.get())
+    sol
 }
 
 /// The cases: (name, parameters, initial state, span, least number of contact changes).
@@ -216,6 +228,14 @@ fn screened_runs_are_the_sampled_runs_bit_for_bit() {
                 screened.stats.n_switches
             );
             assert!(n_screened <= n_sampled, "{what}");
+            // The model itself gives DOPRI5 the normal forces and their rates with the
+            // evaluation at each step end (`rhs_and_switches`); `Counting` takes the default,
+            // the evaluation and then `switches_with_rates`. The same run either way.
+            let fused = solve_with(&StickSlip::new(p).unwrap(), &y0, t_end, method, true);
+            assert_eq!(fused.stats.n_rhs, screened.stats.n_rhs, "{what}");
+            assert_eq!(fused.stats.n_switches, screened.stats.n_switches, "{what}");
+            assert_eq!(fused.t, screened.t, "{what}: output times, fused");
+            assert_eq!(fused.y, screened.y, "{what}: output states, fused");
             if least == 0 {
                 // Away from any surface the screen clears most steps: fewer than half the
                 // evaluations of sampling every step (DOPRI5 on Fig. 5: about one per step

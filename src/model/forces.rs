@@ -390,21 +390,42 @@ pub fn normal_forces_with_rates(p: &Params, y: &[f64], f: &[f64]) -> ([f64; 2], 
     let y: &[f64; N_STATES] = y[..N_STATES]
         .try_into()
         .expect("a state of N_STATES components");
+    let [trig1, trig2] = trig::sin_cos2(y[PHI1], y[PHI2]);
+    let t1 = tension(p.kp1, p.cp1, y[DX1], y[DX1_DOT]);
+    let t2 = tension(p.kp2, p.cp2, y[DX2], y[DX2_DOT]);
+    normal_forces_and_rates(p, y, f, [t1, t2], [trig1, trig2])
+}
+
+/// [`normal_forces_with_rates`] given the pendulum tensions `T_i` and `(sin phi_i, cos phi_i)` at
+/// `y`: the right-hand side has them ([`Forces`]), so that the evaluation of `f` at the end of a
+/// step can give the normal forces and their rates for a few more operations
+/// ([`crate::model::rhs::rhs_with_normal_rates`]). The same bits as [`normal_forces_with_rates`].
+///
+/// # Panics
+///
+/// If `f` has fewer than 16 components.
+#[inline(always)]
+pub fn normal_forces_and_rates(
+    p: &Params,
+    y: &[f64; N_STATES],
+    f: &[f64],
+    [t1, t2]: [f64; 2],
+    [trig1, trig2]: [(f64, f64); 2],
+) -> ([f64; 2], [f64; 2]) {
     let f: &[f64; N_STATES] = f[..N_STATES]
         .try_into()
         .expect("a derivative of N_STATES components");
-    let [trig1, trig2] = trig::sin_cos2(y[PHI1], y[PHI2]);
     let (n1, r1) = normal_with_rate(
         [p.M1 * p.g, p.k1y, p.c1y, p.l1x, p.kp1, p.cp1],
         [THETA1, DX1, PHI1],
-        trig1,
+        (t1, trig1),
         y,
         f,
     );
     let (n2, r2) = normal_with_rate(
         [p.M2 * p.g, p.k2y, p.c2y, p.l2x, p.kp2, p.cp2],
         [THETA2, DX2, PHI2],
-        trig2,
+        (t2, trig2),
         y,
         f,
     );
@@ -412,17 +433,17 @@ pub fn normal_forces_with_rates(p: &Params, y: &[f64], f: &[f64]) -> ([f64; 2], 
 }
 
 /// `N_i` and `dN_i/dt` of [`normal_forces_with_rates`] for one block: `[M_i g, k_iy, c_iy,
-/// l_ix, k_pi, c_pi]`, the indices of `theta_i`, `dx_i`, `phi_i`, and `(sin, cos)` of `phi_i`.
+/// l_ix, k_pi, c_pi]`, the indices of `theta_i`, `dx_i`, `phi_i`, and the tension `T_i` with
+/// `(sin, cos)` of `phi_i`.
 #[inline(always)]
 fn normal_with_rate(
     [mg, k, c, lx, kp, cp]: [f64; 6],
     [th, dx, phi]: [usize; 3],
-    (sin, cos): (f64, f64),
+    (t, (sin, cos)): (f64, (f64, f64)),
     y: &[f64; N_STATES],
     f: &[f64; N_STATES],
 ) -> (f64, f64) {
     let (th_dot, dx_dot, phi_dot) = (y[th + N_DOF], y[dx + N_DOF], y[phi + N_DOF]);
-    let t = tension(kp, cp, y[dx], dx_dot);
     let n = mg + p_y(k, c, lx, y[th], th_dot) + t * cos;
     let t_dot = tension(kp, cp, dx_dot, f[dx + N_DOF]);
     let rate = p_y(k, c, lx, th_dot, f[th + N_DOF]) + t_dot * cos - t * sin * phi_dot;

@@ -24,7 +24,7 @@
 //! Because every force of Eq. (1)-(5) depends on positions and velocities only, `x_i''` is known
 //! before the pendulum equations are solved and the system is explicit (no mass-matrix solve).
 
-use super::forces::Forces;
+use super::forces::{normal_forces_and_rates, Forces};
 use super::params::Params;
 use super::real::Real;
 use super::reciprocals::Reciprocals;
@@ -80,6 +80,32 @@ pub fn rhs_generic_with<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &
     let [h1, h2] = f.block_forces();
     let x_dd = [(h1 + f.Ffr1) * inv.M[0], (h2 + f.Ffr2) * inv.M[1]];
     rhs_given_blocks(p, inv, y, &f, x_dd, dydt);
+}
+
+/// [`rhs_with`] and, from the same forces, the normal forces `[N1, N2]` with their time
+/// derivatives along the flow: the same bits as [`rhs_with`] followed by
+/// [`crate::model::forces::normal_forces_with_rates`] at `y`, for the price of the rates alone
+/// (the sines and cosines, tensions and `P_iy` are the right-hand side's).
+///
+/// # Panics
+///
+/// If `y` or `dydt` has fewer than 16 components.
+#[inline(always)]
+pub fn rhs_with_normal_rates(
+    p: &Params,
+    inv: &Reciprocals,
+    y: &[f64],
+    dydt: &mut [f64],
+) -> ([f64; 2], [f64; 2]) {
+    let y: &[f64; N_STATES] = y[..N_STATES]
+        .try_into()
+        .expect("a state of N_STATES components");
+    let f = Forces::new_with(p, inv.eps, y);
+    let [h1, h2] = f.block_forces();
+    let x_dd = [(h1 + f.Ffr1) * inv.M[0], (h2 + f.Ffr2) * inv.M[1]];
+    rhs_given_blocks(p, inv, y, &f, x_dd, dydt);
+    let trig = [(f.sin_phi1, f.cos_phi1), (f.sin_phi2, f.cos_phi2)];
+    normal_forces_and_rates(p, y, dydt, [f.T1, f.T2], trig)
 }
 
 /// The rest of the right-hand side once the block accelerations `x_dd = [x1'', x2'']` are known:

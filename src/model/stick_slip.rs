@@ -12,7 +12,7 @@ use super::jacobian::rhs_and_jacobian_flat;
 use super::params::{ParamError, Params};
 use super::real::Real;
 use super::reciprocals::Reciprocals;
-use super::rhs::rhs_with;
+use super::rhs::{rhs_with, rhs_with_normal_rates};
 use super::state::{DX1, DX2, N_DOF, N_STATES, PHI1, PHI2, STATE_NAMES, X1, X2};
 use super::trig;
 use crate::ode::System;
@@ -89,6 +89,23 @@ impl System for StickSlip {
         rates: &mut [f64],
     ) -> bool {
         let (n, dn) = normal_forces_with_rates(&self.params, y, f);
+        values[..2].copy_from_slice(&n);
+        rates[..2].copy_from_slice(&dn);
+        true
+    }
+
+    /// The right-hand side and, from its forces, the normal forces with their rates
+    /// ([`rhs_with_normal_rates`]): the same bits as `rhs` then `switches_with_rates`.
+    #[inline]
+    fn rhs_and_switches(
+        &self,
+        _t: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        let (n, dn) = rhs_with_normal_rates(&self.params, &self.inv, y, dydt);
         values[..2].copy_from_slice(&n);
         rates[..2].copy_from_slice(&dn);
         true

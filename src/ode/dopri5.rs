@@ -99,6 +99,32 @@ impl Stepper for Dopri5 {
         Some(&self.work.k[N_STAGES - 1])
     }
 
+    fn fuse_switches(&mut self, n: usize) {
+        if self.work.switches.len() == n {
+            return;
+        }
+        let work = std::mem::replace(&mut self.work, StepWork::new(0));
+        self.work = work.with_switches(n);
+    }
+
+    #[inline]
+    fn switches_new(&self) -> Option<(&[f64], &[f64])> {
+        let w = &self.work;
+        (!w.switches.is_empty() && w.switches_valid).then_some((&w.switches, &w.switch_rates))
+    }
+
+    #[inline]
+    fn swap_switches(&mut self, values: &mut Vec<f64>, rates: &mut Vec<f64>) -> bool {
+        let w = &mut self.work;
+        if w.switches.is_empty() || !w.switches_valid {
+            return false;
+        }
+        std::mem::swap(&mut w.switches, values);
+        std::mem::swap(&mut w.switch_rates, rates);
+        w.switches_valid = false;
+        true
+    }
+
     #[inline]
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, _accepted: bool) {
         self.seg.build(&DOPRI5, t, h, y, &self.work);

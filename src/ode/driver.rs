@@ -243,6 +243,9 @@ impl<'a, S: System + ?Sized> Run<'a, S> {
         if self.stiff.limit() != limit {
             self.stiff = StiffnessDetector::with_limit(opts.stiffness_interval, limit);
         }
+        if opts.switch_screen && !self.sw_prev.is_empty() {
+            m.fuse_switches(self.sw_prev.len());
+        }
         let mut last = false;
         let mut non_finite = false;
         loop {

@@ -19,6 +19,13 @@ pub struct StepWork {
     pub y_new: Vec<f64>,
     /// The squared scaled error estimates `(h sum_j e_j k_j[i] / sk_i)^2` of the last step.
     pub err: Vec<f64>,
+    /// Switching-function values at `y_new`, when the step evaluates them with its last stage
+    /// ([`System::rhs_and_switches`]); empty (the default) for a plain last stage.
+    pub switches: Vec<f64>,
+    /// Their rates, beside `switches`.
+    pub switch_rates: Vec<f64>,
+    /// Whether the last step's `switches` and `switch_rates` are valid (the system gave rates).
+    pub switches_valid: bool,
 }
 
 impl StepWork {
@@ -29,7 +36,18 @@ impl StepWork {
             y_stage: vec![0.0; n],
             y_new: vec![0.0; n],
             err: vec![0.0; n],
+            switches: Vec::new(),
+            switch_rates: Vec::new(),
+            switches_valid: false,
         }
+    }
+
+    /// Makes each step evaluate the `n_switches` switching functions and their rates with its
+    /// last stage.
+    pub fn with_switches(mut self, n_switches: usize) -> Self {
+        self.switches = vec![0.0; n_switches];
+        self.switch_rates = vec![0.0; n_switches];
+        self
     }
 }
 
@@ -37,6 +55,8 @@ impl StepWork {
 ///
 /// On entry `work.k[0] = f(t, y)`; on exit `work.y_new` is the order-5 solution and
 /// `work.k[6] = f(t + h, y_new)`, which the next step reuses as its `k[0]`. Six evaluations.
+/// With switch buffers ([`StepWork::with_switches`]) the last evaluation also gives the
+/// switching functions and their rates at `y_new`.
 ///
 /// Each stage argument is `y + h * (a_s1 k_1 + ... )` written out for its number of terms, as
 /// `dopri5.f` writes its stages: the sum for each component in registers, left to right, then
@@ -56,7 +76,13 @@ pub fn rk_step<S: System + ?Sized>(
 ) {
     let n = y.len();
     let StepWork {
-        k, y_stage, y_new, ..
+        k,
+        y_stage,
+        y_new,
+        switches,
+        switch_rates,
+        switches_valid,
+        ..
     } = work;
     let a = &tab.a;
     {
@@ -84,7 +110,12 @@ pub fn rk_step<S: System + ?Sized>(
         let k6 = [&k[0], &k[1], &k[2], &k[3], &k[4], &k[5]];
         stage::<6>(y, h, row(b), k6, y_new);
     }
-    sys.rhs(t + h, y_new, &mut k[N_STAGES - 1]);
+    if switches.is_empty() {
+        sys.rhs(t + h, y_new, &mut k[N_STAGES - 1]);
+    } else {
+        *switches_valid =
+            sys.rhs_and_switches(t + h, y_new, &mut k[N_STAGES - 1], switches, switch_rates);
+    }
 }
 
 /// The first `M` coefficients of a row of `a`.

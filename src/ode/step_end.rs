@@ -151,7 +151,9 @@ impl<S: System + ?Sized> Run<'_, S> {
             Some((t, screen)) if t == t_step_end => screen,
             _ => self.screen_switches(m, h, t_step_end),
         };
-        let theta_tol = EVENT_THETA_TOL + 4.0 * self.opts.uround * self.t.abs() / h.abs();
+        // Only a scan needs it (a division, on the path of every step otherwise).
+        let (uround, t_abs) = (self.opts.uround, self.t.abs());
+        let theta_tol = || EVENT_THETA_TOL + 4.0 * uround * t_abs / h.abs();
         let n_scan = self.opts.event_scan;
         let (theta_end, restart, terminal) = loop {
             // Eq.-independent rule: stop at the first switching surface inside the step, since
@@ -169,7 +171,7 @@ impl<S: System + ?Sized> Run<'_, S> {
                     1.0,
                     Some(m.y_new()),
                     n_scan,
-                    theta_tol,
+                    theta_tol(),
                 );
                 if let Some(c) = found.first() {
                     theta_end = c.bracket.hi;
@@ -192,7 +194,7 @@ impl<S: System + ?Sized> Run<'_, S> {
                 theta_end,
                 y_max,
                 n_scan,
-                theta_tol,
+                theta_tol(),
             );
             if !found.is_empty() && !m.segment_complete() {
                 m.complete_segment(sys, &self.y, &mut self.stats);
@@ -206,7 +208,7 @@ impl<S: System + ?Sized> Run<'_, S> {
             for c in found {
                 let theta = c.bracket.root();
                 if let Some((_, th)) = stop {
-                    if theta > th + theta_tol {
+                    if theta > th + theta_tol() {
                         break;
                     }
                 }
@@ -235,12 +237,16 @@ impl<S: System + ?Sized> Run<'_, S> {
                 // With rates at the end, the values computed with them are the scan's end
                 // values too (the same function at the same exact `y_new`).
                 if end_rates {
-                    for (prev, new) in [
-                        (&mut self.sw_prev, &self.sw_new),
-                        (&mut self.sw_rate_prev, &self.sw_rate_new),
-                    ] {
-                        for (p, v) in prev.iter_mut().zip(new.iter()) {
-                            *p = *v;
+                    // The method's buffers where it evaluated the functions, else the screen's.
+                    if !m.swap_switches(&mut self.sw_prev, &mut self.sw_rate_prev) {
+                        let pairs = [
+                            (&mut self.sw_prev, &self.sw_new),
+                            (&mut self.sw_rate_prev, &self.sw_rate_new),
+                        ];
+                        for (prev, new) in pairs {
+                            for (p, v) in prev.iter_mut().zip(new.iter()) {
+                                *p = *v;
+                            }
                         }
                     }
                 } else {
@@ -288,23 +294,31 @@ impl<S: System + ?Sized> Run<'_, S> {
         if !self.sw_rates {
             return (false, false);
         }
-        let Some(f_new) = m.f_new() else {
-            return (false, false);
+        // The method's own evaluation of the functions at the step end, where it made one;
+        // otherwise one here.
+        let (values, rates): (&[f64], &[f64]) = match m.switches_new() {
+            Some(end) => end,
+            None => {
+                let Some(f_new) = m.f_new() else {
+                    return (false, false);
+                };
+                let rates = self.sys.switches_with_rates(
+                    t_step_end,
+                    m.y_new(),
+                    f_new,
+                    &mut self.sw_new,
+                    &mut self.sw_rate_new,
+                );
+                if !rates {
+                    return (false, false);
+                }
+                (&self.sw_new, &self.sw_rate_new)
+            }
         };
-        let rates = self.sys.switches_with_rates(
-            t_step_end,
-            m.y_new(),
-            f_new,
-            &mut self.sw_new,
-            &mut self.sw_rate_new,
-        );
-        if !rates {
-            return (false, false);
-        }
-        let values = self.sw_prev.iter().zip(&self.sw_new);
-        let rates = self.sw_rate_prev.iter().zip(&self.sw_rate_new);
-        let clear = values
-            .zip(rates)
+        let ends = self.sw_prev.iter().zip(values);
+        let slopes = self.sw_rate_prev.iter().zip(rates);
+        let clear = ends
+            .zip(slopes)
             .all(|((&g0, &g1), (&r0, &r1))| hermite_clear(g0, g1, h * r0, h * r1));
         (clear, true)
     }

@@ -96,6 +96,24 @@ pub(crate) trait Stepper {
     /// switching-surface crossings from its ends too. Default `false`.
     const F_NEW_AT_ATTEMPT: bool = false;
 
+    /// Asks the method to evaluate the `n` switching functions and their rates at the end of
+    /// each attempt together with `f` there, where it can ([`System::rhs_and_switches`]).
+    /// Default: nothing.
+    fn fuse_switches(&mut self, _n: usize) {}
+
+    /// The switching-function values and rates at the end of the last attempt, where the
+    /// method evaluated them ([`Stepper::fuse_switches`]); `None` otherwise (the default).
+    fn switches_new(&self) -> Option<(&[f64], &[f64])> {
+        None
+    }
+
+    /// Hands the [`Stepper::switches_new`] buffers over to the driver, which has just moved to
+    /// the step end: swaps them with `values` and `rates` (whose old contents the method may
+    /// overwrite) and returns `true`; `false` (the default) where there are none.
+    fn swap_switches(&mut self, _values: &mut Vec<f64>, _rates: &mut Vec<f64>) -> bool {
+        false
+    }
+
     /// Builds the interpolant of the last attempt from `(t, y)` without further evaluations;
     /// `accepted` says whether [`Stepper::accept`] has run for it.
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, accepted: bool);

@@ -44,6 +44,24 @@ pub trait System {
         false
     }
 
+    /// [`System::rhs`] at `(t, y)` into `dydt`, then [`System::switches_with_rates`] there with
+    /// `f = dydt`, returning its answer: the same results as the two calls, which is the
+    /// default. DOPRI5 calls it for its last stage, whose point is the step's end, where the
+    /// driver screens the step for switching-surface crossings; a system whose switching
+    /// functions share work with its right-hand side (the model's normal forces share the
+    /// sines, cosines and spring tensions) can give both for little more than the evaluation.
+    fn rhs_and_switches(
+        &self,
+        t: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        self.rhs(t, y, dydt);
+        self.switches_with_rates(t, y, dydt, values, rates)
+    }
+
     /// Called once before the first evaluation: a hybrid system chooses its initial discrete
     /// mode from `(t, y)` here (and may project `y` onto that mode's constraint). Default: nothing.
     ///
@@ -121,6 +139,16 @@ impl<S: System + ?Sized> System for &S {
         rates: &mut [f64],
     ) -> bool {
         (**self).switches_with_rates(t, y, f, values, rates)
+    }
+    fn rhs_and_switches(
+        &self,
+        t: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        values: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        (**self).rhs_and_switches(t, y, dydt, values, rates)
     }
     fn start(&self, t: f64, y: &mut [f64]) {
         (**self).start(t, y)
