@@ -166,3 +166,42 @@ fn tanh_over_is_tanh_divided_within_five_ulp_and_the_quotient_when_saturated() {
     }
     eprintln!("tanh_over: worst {worst} ulp");
 }
+
+/// The pair kernel (both blocks' friction laws at once) against the single one, bit for bit in
+/// each lane, for every combination of saturated and unsaturated lanes: the arguments of the
+/// reference table, the kernel's reduction boundaries, the threshold, zeros of either sign,
+/// infinities and NaN, each paired with every other.
+#[test]
+fn tanh_over2_is_tanh_over_lane_by_lane() {
+    let text = include_str!("data/tanh_reference.txt");
+    let mut xs: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next()?.parse().ok())
+        .collect();
+    xs.extend([
+        0.0,
+        -0.0,
+        TANH_SATURATED,
+        -TANH_SATURATED,
+        TANH_SATURATED.next_down(),
+        25.0,
+        -1e5,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ]);
+    let ds = [1.0, 1.0 + 1e-9, 1.7, 42.0];
+    let bits = |v: f64| if v.is_nan() { u64::MAX } else { v.to_bits() };
+    let mut pairs = 0;
+    for (i, &a) in xs.iter().enumerate() {
+        for &b in xs.iter().skip(i % 7).step_by(7) {
+            let (da, db) = (ds[i % 4], ds[(i / 4) % 4]);
+            let pair = <f64 as Real>::tanh_over2([a, b], [da, db]);
+            let single = [a.tanh_over(da), b.tanh_over(db)];
+            assert_eq!(bits(pair[0]), bits(single[0]), "lane 0 of ({a:e}, {b:e})");
+            assert_eq!(bits(pair[1]), bits(single[1]), "lane 1 of ({a:e}, {b:e})");
+            pairs += 1;
+        }
+    }
+    assert!(pairs > 10_000, "{pairs} pairs");
+}

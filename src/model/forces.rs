@@ -208,22 +208,37 @@ pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) ->
     normal * mu_st * (T::constant(1.0) / (speed * delta + 1.0))
 }
 
-/// Friction force of Eq. (3): `N tanh(v_rel / eps) mu_st / (1 + delta |v_rel|) 1(N)`, with
-/// `inv_eps = 1 / eps`.
+/// Friction forces of Eq. (3) on both blocks: `N_i tanh(v_rel_i / eps) mu_ist / (1 + delta_i
+/// |v_rel_i|) 1(N_i)`, with `inv_eps = 1 / eps` and `law = [(mu_1st, delta_1), (mu_2st,
+/// delta_2)]`.
 ///
 /// The unit step 1(N) of Eq. (2) switches friction off when the block loses contact (`N <= 0`).
 /// The step is decided on the value of `N`, so at `N = 0` exactly (where Eq. (2) gives 0) the
 /// derivative returned is the one of the contact-lost side, zero.
+///
+/// `N mu_st tanh(v/eps) / (1 + delta |v|)`: in slip (tanh saturated) the bits of
+/// `kinetic_friction(+-N, ...)`, `(N mu_st) (1 / (1 + delta |v|))` signed; in stick one division
+/// for both quotients (`Real::tanh_over`). The two blocks' speed factors are evaluated as a pair
+/// ([`Real::tanh_over2`], lane by lane the same bits): in a stick phase the two `tanh` kernels
+/// were the costliest part of the right-hand side. The factor of a block out of contact is
+/// computed and not used.
 #[inline(always)]
-fn friction<T: Real>(n: T, v_rel: T, mu_st: f64, delta: f64, inv_eps: f64) -> T {
-    if n.value() > 0.0 {
-        // N mu_st tanh(v/eps) / (1 + delta |v|): in slip (tanh saturated) the bits of
-        // `kinetic_friction(+-N, ...)`, (N mu_st) (1 / (1 + delta |v|)) signed; in stick one
-        // division for both quotients (`Real::tanh_over`).
-        n * mu_st * (v_rel * inv_eps).tanh_over(v_rel.abs() * delta + 1.0)
-    } else {
-        T::constant(0.0)
-    }
+fn friction<T: Real>(n: [T; 2], v_rel: [T; 2], law: [(f64, f64); 2], inv_eps: f64) -> [T; 2] {
+    let speed = T::tanh_over2(
+        [v_rel[0] * inv_eps, v_rel[1] * inv_eps],
+        [
+            v_rel[0].abs() * law[0].1 + 1.0,
+            v_rel[1].abs() * law[1].1 + 1.0,
+        ],
+    );
+    let one = |n: T, mu_st: f64, speed: T| {
+        if n.value() > 0.0 {
+            n * mu_st * speed
+        } else {
+            T::constant(0.0)
+        }
+    };
+    [one(n[0], law[0].0, speed[0]), one(n[1], law[1].0, speed[1])]
 }
 
 /// Coupling force between the blocks, `P = k (x2 - x1) + c (x2_dot - x1_dot)`.
@@ -272,8 +287,12 @@ impl<T: Real> Forces<T> {
     #[inline(always)]
     pub fn new_with(p: &Params, inv_eps: f64, y: &[T]) -> Forces<T> {
         let mut f = Self::frictionless(p, y);
-        f.Ffr1 = friction(f.N1, f.v_rel1, p.mu1_st, p.delta1, inv_eps);
-        f.Ffr2 = friction(f.N2, f.v_rel2, p.mu2_st, p.delta2, inv_eps);
+        [f.Ffr1, f.Ffr2] = friction(
+            [f.N1, f.N2],
+            [f.v_rel1, f.v_rel2],
+            [(p.mu1_st, p.delta1), (p.mu2_st, p.delta2)],
+            inv_eps,
+        );
         f
     }
 

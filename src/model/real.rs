@@ -61,6 +61,14 @@ pub trait Real:
     /// of the event-driven law's slip; below saturation the quotient of `tanh`'s kernel and
     /// this one are one division ([`crate::model::tanh::tanh_over_below`]).
     fn tanh_over(self, d: Self) -> Self;
+    /// [`Real::tanh_over`] of two arguments, `[x[0].tanh_over(d[0]), x[1].tanh_over(d[1])]`
+    /// (the default), for both blocks' friction laws; `f64` evaluates the pair at once
+    /// ([`crate::model::tanh::tanh_over2`], the same bits).
+    fn tanh_over2(x: [Self; 2], d: [Self; 2]) -> [Self; 2] {
+        let [x0, x1] = x;
+        let [d0, d1] = d;
+        [x0.tanh_over(d0), x1.tanh_over(d1)]
+    }
     /// Square root.
     fn sqrt(self) -> Self;
     /// Absolute value.
@@ -111,6 +119,11 @@ impl Real for f64 {
     #[inline(always)]
     fn tanh_over(self, d: Self) -> Self {
         tanh::tanh_over(self, d)
+    }
+
+    #[inline(always)]
+    fn tanh_over2(x: [Self; 2], d: [Self; 2]) -> [Self; 2] {
+        tanh::tanh_over2(x, d)
     }
 
     #[inline(always)]

@@ -78,6 +78,81 @@ pub fn tanh_over(x: f64, d: f64) -> f64 {
     }
 }
 
+/// [`tanh_over`] of two arguments at once, the same bits lane by lane: both blocks' friction
+/// laws in one evaluation of Eq. (1). Where either lane is below saturation (a stick phase) the
+/// kernel runs on both as two-lane vector operations, a saturated lane on a stand-in argument
+/// of 0 whose result is then replaced by `+-(1 / d)`: one chain of vector operations and one
+/// division instead of two of each.
+#[inline(always)]
+pub fn tanh_over2(x: [f64; 2], d: [f64; 2]) -> [f64; 2] {
+    let saturated = [x[0].abs() >= TANH_SATURATED, x[1].abs() >= TANH_SATURATED];
+    let slip = [(1.0 / d[0]).copysign(x[0]), (1.0 / d[1]).copysign(x[1])];
+    if saturated[0] && saturated[1] {
+        return slip;
+    }
+    let arg = [
+        if saturated[0] { 0.0 } else { x[0] },
+        if saturated[1] { 0.0 } else { x[1] },
+    ];
+    let em = expm1_2abs2(arg);
+    let q = [
+        (em[0] / ((em[0] + 2.0) * d[0])).copysign(x[0]),
+        (em[1] / ((em[1] + 2.0) * d[1])).copysign(x[1]),
+    ];
+    [
+        if saturated[0] { slip[0] } else { q[0] },
+        if saturated[1] { slip[1] } else { q[1] },
+    ]
+}
+
+/// [`expm1_2abs`] of two arguments, lane by lane the same operations.
+#[inline(always)]
+fn expm1_2abs2(x: [f64; 2]) -> [f64; 2] {
+    let y = [x[0].abs() + x[0].abs(), x[1].abs() + x[1].abs()];
+    let kf = [
+        (y[0] * INV_LN2 + ROUNDER) - ROUNDER,
+        (y[1] * INV_LN2 + ROUNDER) - ROUNDER,
+    ];
+    let r = [
+        (y[0] - kf[0] * LN2_HI) - kf[0] * LN2_LO,
+        (y[1] - kf[1] * LN2_HI) - kf[1] * LN2_LO,
+    ];
+    let em_r = expm1_reduced2(r);
+    let scale = [
+        f64::from_bits(((kf[0] as i64 + 1023) as u64) << 52),
+        f64::from_bits(((kf[1] as i64 + 1023) as u64) << 52),
+    ];
+    [
+        scale[0] * em_r[0] + (scale[0] - 1.0),
+        scale[1] * em_r[1] + (scale[1] - 1.0),
+    ]
+}
+
+/// `[f(0), f(1)]`: one operation written once for both lanes.
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
+    [f(0), f(1)]
+}
+
+/// [`expm1_reduced`] of two arguments, lane by lane the same operations.
+#[inline(always)]
+fn expm1_reduced2(r: [f64; 2]) -> [f64; 2] {
+    let r2 = lanes(|l| r[l] * r[l]);
+    let r4 = lanes(|l| r2[l] * r2[l]);
+    let r8 = lanes(|l| r4[l] * r4[l]);
+    let p01 = lanes(|l| C[0] + C[1] * r[l]);
+    let p23 = lanes(|l| C[2] + C[3] * r[l]);
+    let p45 = lanes(|l| C[4] + C[5] * r[l]);
+    let p67 = lanes(|l| C[6] + C[7] * r[l]);
+    let p89 = lanes(|l| C[8] + C[9] * r[l]);
+    let p1011 = lanes(|l| C[10] + C[11] * r[l]);
+    let q03 = lanes(|l| p01[l] + p23[l] * r2[l]);
+    let q47 = lanes(|l| p45[l] + p67[l] * r2[l]);
+    let q811 = lanes(|l| p89[l] + p1011[l] * r2[l]);
+    let q = lanes(|l| (q03[l] + q47[l] * r4[l]) + q811[l] * r8[l]);
+    lanes(|l| r[l] + r2[l] * q[l])
+}
+
 /// `tanh(x) / d` for `|x| < TANH_SATURATED` as `e / ((e + 2) d)`, `e = expm1(2|x|)`, the sign of
 /// `x` put back: the division of [`tanh_below`] and the one by `d` in one. In the stick phases
 /// of the paper's model both blocks' friction laws are evaluated here, and the divider is the
