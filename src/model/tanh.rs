@@ -79,29 +79,20 @@ pub fn tanh_over(x: f64, d: f64) -> f64 {
 }
 
 /// [`tanh_over`] of two arguments at once, the same bits lane by lane: both blocks' friction
-/// laws in one evaluation of Eq. (1). Where either lane is below saturation (a stick phase) the
-/// kernel runs on both as two-lane vector operations, a saturated lane on a stand-in argument
-/// of 0 whose result is then replaced by `+-(1 / d)`: one chain of vector operations and one
-/// division instead of two of each.
+/// laws in one evaluation of Eq. (1). Where both lanes are below saturation (a stick phase)
+/// the kernel runs on both as two-lane vector operations: one chain of vector operations and
+/// one division instead of two of each. Otherwise each lane by itself, as [`tanh_over`]: in
+/// slip the pair would tie the two blocks' quotients into one vector division, which then
+/// waits for both (the evaluation's latency rose by 6 ns in a chained benchmark).
 #[inline(always)]
 pub fn tanh_over2(x: [f64; 2], d: [f64; 2]) -> [f64; 2] {
-    let saturated = [x[0].abs() >= TANH_SATURATED, x[1].abs() >= TANH_SATURATED];
-    let slip = [(1.0 / d[0]).copysign(x[0]), (1.0 / d[1]).copysign(x[1])];
-    if saturated[0] && saturated[1] {
-        return slip;
+    if x[0].abs() >= TANH_SATURATED || x[1].abs() >= TANH_SATURATED {
+        return [tanh_over(x[0], d[0]), tanh_over(x[1], d[1])];
     }
-    let arg = [
-        if saturated[0] { 0.0 } else { x[0] },
-        if saturated[1] { 0.0 } else { x[1] },
-    ];
-    let em = expm1_2abs2(arg);
-    let q = [
+    let em = expm1_2abs2(x);
+    [
         (em[0] / ((em[0] + 2.0) * d[0])).copysign(x[0]),
         (em[1] / ((em[1] + 2.0) * d[1])).copysign(x[1]),
-    ];
-    [
-        if saturated[0] { slip[0] } else { q[0] },
-        if saturated[1] { slip[1] } else { q[1] },
     ]
 }
 
