@@ -406,6 +406,7 @@ impl<M: Stepper> Stepper for Probed<M> {
     const ORDER: u32 = M::ORDER;
     const STIFF_LIMIT: Option<f64> = M::STIFF_LIMIT;
     const LAND_ON_SWITCHES: bool = M::LAND_ON_SWITCHES;
+    const F_NEW_AT_ATTEMPT: bool = M::F_NEW_AT_ATTEMPT;
 
     fn new(n: usize) -> Self {
         Self::around(M::new(n), n)
@@ -469,6 +470,18 @@ impl<M: Stepper> Stepper for Probed<M> {
 
     fn f_new(&self) -> Option<&[f64]> {
         self.inner.f_new()
+    }
+
+    fn fuse_switches(&mut self, n: usize) {
+        self.inner.fuse_switches(n)
+    }
+
+    fn switches_new(&self) -> Option<(&[f64], &[f64])> {
+        self.inner.switches_new()
+    }
+
+    fn swap_switches(&mut self, values: &mut Vec<f64>, rates: &mut Vec<f64>) -> bool {
+        self.inner.swap_switches(values, rates)
     }
 
     fn build_segment(&mut self, t: f64, y: &[f64], h: f64, accepted: bool) {
