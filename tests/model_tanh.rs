@@ -39,17 +39,26 @@ fn ulps(got: f64, expected: f64) -> f64 {
     (got - expected).abs() / spacing
 }
 
+/// The `(x, tanh x)` pairs of `tests/data/tanh_reference.txt`.
+fn reference() -> Vec<(f64, f64)> {
+    include_str!("data/tanh_reference.txt")
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|line| {
+            let v: Vec<f64> = line
+                .split_whitespace()
+                .map(|w| w.parse().unwrap())
+                .collect();
+            (v[0], v[1])
+        })
+        .collect()
+}
+
 #[test]
 fn matches_sixty_digit_values_within_three_ulp() {
-    let text = include_str!("data/tanh_reference.txt");
     let mut worst = (0.0, 0.0);
     let mut count = 0;
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(|w| w.parse().unwrap())
-            .collect();
-        let (x, expected) = (v[0], v[1]);
+    for (x, expected) in reference() {
         let e = ulps(model_tanh(x), expected);
         assert!(
             e <= MAX_ULPS,
@@ -132,14 +141,8 @@ fn agrees_with_the_c_library_on_a_dense_grid() {
 fn tanh_over_is_tanh_divided_within_five_ulp_and_the_quotient_when_saturated() {
     // `Real::tanh_over(x, d)` fuses the kernel's division with the one by `d`. The oracle: the
     // sixty-digit `tanh(x)` divided by `d` (one more rounding, so 1 ulp is the table's).
-    let text = include_str!("data/tanh_reference.txt");
     let mut worst: f64 = 0.0;
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(|w| w.parse().unwrap())
-            .collect();
-        let (x, t) = (v[0], v[1]);
+    for (x, t) in reference() {
         for d in [1.0, 1.000_000_3, 1.37, 2.5, 7.9e3] {
             let (got, expected) = (<f64 as Real>::tanh_over(x, d), t / d);
             let e = ulps(got, expected);
@@ -173,11 +176,7 @@ fn tanh_over_is_tanh_divided_within_five_ulp_and_the_quotient_when_saturated() {
 /// infinities and NaN, each paired with every other.
 #[test]
 fn tanh_over2_is_tanh_over_lane_by_lane() {
-    let text = include_str!("data/tanh_reference.txt");
-    let mut xs: Vec<f64> = text
-        .lines()
-        .filter_map(|l| l.split_whitespace().next()?.parse().ok())
-        .collect();
+    let mut xs: Vec<f64> = reference().into_iter().map(|(x, _)| x).collect();
     xs.extend([
         0.0,
         -0.0,

@@ -75,11 +75,19 @@ pub fn rhs_generic<T: Real>(p: &Params, y: &[T], dydt: &mut [T]) {
 /// If `y` or `dydt` has fewer than 16 components.
 #[inline(always)]
 pub fn rhs_generic_with<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &mut [T]) {
+    rhs_and_forces(p, inv, y, dydt);
+}
+
+/// [`rhs_generic_with`], returning the forces it was computed from (for a caller that needs
+/// more of them, [`rhs_with_normal_rates`]).
+#[inline(always)]
+fn rhs_and_forces<T: Real>(p: &Params, inv: &Reciprocals, y: &[T], dydt: &mut [T]) -> Forces<T> {
     let f = Forces::new_with(p, inv.eps, y);
     // Eq. (1), blocks: M1 x1'' = P - P1x + Q1x + Ffr1 and M2 x2'' = -P + P2x + Q2x + Ffr2.
     let [h1, h2] = f.block_forces();
     let x_dd = [(h1 + f.Ffr1) * inv.M[0], (h2 + f.Ffr2) * inv.M[1]];
     rhs_given_blocks(p, inv, y, &f, x_dd, dydt);
+    f
 }
 
 /// [`rhs_with`] and, from the same forces, the normal forces `[N1, N2]` with their time
@@ -100,10 +108,7 @@ pub fn rhs_with_normal_rates(
     let y: &[f64; N_STATES] = y[..N_STATES]
         .try_into()
         .expect("a state of N_STATES components");
-    let f = Forces::new_with(p, inv.eps, y);
-    let [h1, h2] = f.block_forces();
-    let x_dd = [(h1 + f.Ffr1) * inv.M[0], (h2 + f.Ffr2) * inv.M[1]];
-    rhs_given_blocks(p, inv, y, &f, x_dd, dydt);
+    let f = rhs_and_forces(p, inv, y, dydt);
     let trig = [(f.sin_phi1, f.cos_phi1), (f.sin_phi2, f.cos_phi2)];
     normal_forces_and_rates(p, y, dydt, [f.T1, f.T2], trig)
 }

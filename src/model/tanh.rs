@@ -89,59 +89,8 @@ pub fn tanh_over2(x: [f64; 2], d: [f64; 2]) -> [f64; 2] {
     if x[0].abs() >= TANH_SATURATED || x[1].abs() >= TANH_SATURATED {
         return [tanh_over(x[0], d[0]), tanh_over(x[1], d[1])];
     }
-    let em = expm1_2abs2(x);
-    [
-        (em[0] / ((em[0] + 2.0) * d[0])).copysign(x[0]),
-        (em[1] / ((em[1] + 2.0) * d[1])).copysign(x[1]),
-    ]
-}
-
-/// [`expm1_2abs`] of two arguments, lane by lane the same operations.
-#[inline(always)]
-fn expm1_2abs2(x: [f64; 2]) -> [f64; 2] {
-    let y = [x[0].abs() + x[0].abs(), x[1].abs() + x[1].abs()];
-    let kf = [
-        (y[0] * INV_LN2 + ROUNDER) - ROUNDER,
-        (y[1] * INV_LN2 + ROUNDER) - ROUNDER,
-    ];
-    let r = [
-        (y[0] - kf[0] * LN2_HI) - kf[0] * LN2_LO,
-        (y[1] - kf[1] * LN2_HI) - kf[1] * LN2_LO,
-    ];
-    let em_r = expm1_reduced2(r);
-    let scale = [
-        f64::from_bits(((kf[0] as i64 + 1023) as u64) << 52),
-        f64::from_bits(((kf[1] as i64 + 1023) as u64) << 52),
-    ];
-    [
-        scale[0] * em_r[0] + (scale[0] - 1.0),
-        scale[1] * em_r[1] + (scale[1] - 1.0),
-    ]
-}
-
-/// `[f(0), f(1)]`: one operation written once for both lanes.
-#[inline(always)]
-fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
-    [f(0), f(1)]
-}
-
-/// [`expm1_reduced`] of two arguments, lane by lane the same operations.
-#[inline(always)]
-fn expm1_reduced2(r: [f64; 2]) -> [f64; 2] {
-    let r2 = lanes(|l| r[l] * r[l]);
-    let r4 = lanes(|l| r2[l] * r2[l]);
-    let r8 = lanes(|l| r4[l] * r4[l]);
-    let p01 = lanes(|l| C[0] + C[1] * r[l]);
-    let p23 = lanes(|l| C[2] + C[3] * r[l]);
-    let p45 = lanes(|l| C[4] + C[5] * r[l]);
-    let p67 = lanes(|l| C[6] + C[7] * r[l]);
-    let p89 = lanes(|l| C[8] + C[9] * r[l]);
-    let p1011 = lanes(|l| C[10] + C[11] * r[l]);
-    let q03 = lanes(|l| p01[l] + p23[l] * r2[l]);
-    let q47 = lanes(|l| p45[l] + p67[l] * r2[l]);
-    let q811 = lanes(|l| p89[l] + p1011[l] * r2[l]);
-    let q = lanes(|l| (q03[l] + q47[l] * r4[l]) + q811[l] * r8[l]);
-    lanes(|l| r[l] + r2[l] * q[l])
+    let em = expm1_2abs(x);
+    [quotient(em[0], x[0], d[0]), quotient(em[1], x[1], d[1])]
 }
 
 /// `tanh(x) / d` for `|x| < TANH_SATURATED` as `e / ((e + 2) d)`, `e = expm1(2|x|)`, the sign of
@@ -151,7 +100,13 @@ fn expm1_reduced2(r: [f64; 2]) -> [f64; 2] {
 /// queue for. Within 4 ulp of `tanh(x) / d` correctly rounded (`tests/model_tanh.rs`).
 #[inline(always)]
 pub fn tanh_over_below(x: f64, d: f64) -> f64 {
-    let em = expm1_2abs(x);
+    let [em] = expm1_2abs([x]);
+    quotient(em, x, d)
+}
+
+/// `tanh(x) / d = e / ((e + 2) d)` from `e = expm1(2|x|)`, with the sign of `x`.
+#[inline(always)]
+fn quotient(em: f64, x: f64, d: f64) -> f64 {
     (em / ((em + 2.0) * d)).copysign(x)
 }
 
@@ -159,40 +114,51 @@ pub fn tanh_over_below(x: f64, d: f64) -> f64 {
 /// arguments (`+-1`). NaN gives NaN, and signed zeros keep their sign.
 #[inline(always)]
 pub fn tanh_below(x: f64) -> f64 {
-    let em = expm1_2abs(x);
+    let [em] = expm1_2abs([x]);
     (em / (em + 2.0)).copysign(x)
 }
 
-/// `expm1(2 |x|)` for `|x| < 354`.
+/// `expm1(2 |x|)` for `|x| < 354`, for each of `L` arguments. Written once for any number of
+/// lanes, so that the single kernel and the pair of [`tanh_over2`] (which the compiler runs as
+/// two-lane vector operations) are the same operations.
 #[inline(always)]
-fn expm1_2abs(x: f64) -> f64 {
-    let a = x.abs();
-    let y = a + a;
+fn expm1_2abs<const L: usize>(x: [f64; L]) -> [f64; L] {
+    let y = lanes::<L>(|l| x[l].abs() + x[l].abs());
     // k = round(y / ln 2); y >= 0 is far below 2^51.
-    let kf = (y * INV_LN2 + ROUNDER) - ROUNDER;
-    let r = (y - kf * LN2_HI) - kf * LN2_LO;
+    let kf = lanes::<L>(|l| (y[l] * INV_LN2 + ROUNDER) - ROUNDER);
+    let r = lanes::<L>(|l| (y[l] - kf[l] * LN2_HI) - kf[l] * LN2_LO);
     let em_r = expm1_reduced(r);
     // 2^k from its exponent bits; k is a small non-negative integer here.
-    let scale = f64::from_bits(((kf as i64 + 1023) as u64) << 52);
-    scale * em_r + (scale - 1.0)
+    let scale = lanes::<L>(|l| f64::from_bits(((kf[l] as i64 + 1023) as u64) << 52));
+    lanes::<L>(|l| scale[l] * em_r[l] + (scale[l] - 1.0))
 }
 
 /// `expm1 r` for `|r| <= ln(2)/2`: `r + r^2 q(r)` with the degree-11 polynomial `q` in Estrin's
-/// scheme.
+/// scheme, for each of `L` arguments.
 #[inline(always)]
-fn expm1_reduced(r: f64) -> f64 {
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let r8 = r4 * r4;
-    let p01 = C[0] + C[1] * r;
-    let p23 = C[2] + C[3] * r;
-    let p45 = C[4] + C[5] * r;
-    let p67 = C[6] + C[7] * r;
-    let p89 = C[8] + C[9] * r;
-    let p1011 = C[10] + C[11] * r;
-    let q03 = p01 + p23 * r2;
-    let q47 = p45 + p67 * r2;
-    let q811 = p89 + p1011 * r2;
-    let q = (q03 + q47 * r4) + q811 * r8;
-    r + r2 * q
+fn expm1_reduced<const L: usize>(r: [f64; L]) -> [f64; L] {
+    let r2 = lanes::<L>(|l| r[l] * r[l]);
+    let r4 = lanes::<L>(|l| r2[l] * r2[l]);
+    let r8 = lanes::<L>(|l| r4[l] * r4[l]);
+    let p01 = lanes::<L>(|l| C[0] + C[1] * r[l]);
+    let p23 = lanes::<L>(|l| C[2] + C[3] * r[l]);
+    let p45 = lanes::<L>(|l| C[4] + C[5] * r[l]);
+    let p67 = lanes::<L>(|l| C[6] + C[7] * r[l]);
+    let p89 = lanes::<L>(|l| C[8] + C[9] * r[l]);
+    let p1011 = lanes::<L>(|l| C[10] + C[11] * r[l]);
+    let q03 = lanes::<L>(|l| p01[l] + p23[l] * r2[l]);
+    let q47 = lanes::<L>(|l| p45[l] + p67[l] * r2[l]);
+    let q811 = lanes::<L>(|l| p89[l] + p1011[l] * r2[l]);
+    let q = lanes::<L>(|l| (q03[l] + q47[l] * r4[l]) + q811[l] * r8[l]);
+    lanes::<L>(|l| r[l] + r2[l] * q[l])
+}
+
+/// `[f(0), f(1), ..., f(L - 1)]`: one operation written once for every lane.
+#[inline(always)]
+fn lanes<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
+    let mut out = [0.0; L];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = f(l);
+    }
+    out
 }

@@ -100,11 +100,9 @@ impl Stepper for Dopri5 {
     }
 
     fn fuse_switches(&mut self, n: usize) {
-        if self.work.switches.len() == n {
-            return;
+        if self.work.switches.len() != n {
+            self.work.set_switches(n);
         }
-        let work = std::mem::replace(&mut self.work, StepWork::new(0));
-        self.work = work.with_switches(n);
     }
 
     #[inline]

@@ -218,8 +218,9 @@ impl<S: System + ?Sized> Run<'_, S> {
 
     /// A trial step: from the current point, whose derivative is `f0`, one attempt of the
     /// Rosenbrock method `rodas` with step `h` (the trial of [`Run::auto_tight`],
-    /// [`HANDOVER_STEP_RATIO`] times the explicit method's next step). Returns `h` if the attempt passes the error test, `None` if not or if the
-    /// span's end, `max_step` or the system's step limit leave no room for it (the method could
+    /// [`HANDOVER_STEP_RATIO`] times the explicit method's next step). Returns `h` if the
+    /// attempt passes the error test, `None` if not or if the span's end, `max_step` or the
+    /// system's step limit leave no room for it (the method could
     /// then save fewer steps than the trial asks). The attempt's work is counted; its `f0` and
     /// Jacobian are those of the method's first step if it takes over.
     fn rodas_pays<V: Variant>(&mut self, rodas: &mut Rodas<V>, f0: &[f64], h: f64) -> Option<f64> {

@@ -44,10 +44,10 @@ impl StepWork {
 
     /// Makes each step evaluate the `n_switches` switching functions and their rates with its
     /// last stage.
-    pub fn with_switches(mut self, n_switches: usize) -> Self {
+    pub fn set_switches(&mut self, n_switches: usize) {
         self.switches = vec![0.0; n_switches];
         self.switch_rates = vec![0.0; n_switches];
-        self
+        self.switches_valid = false;
     }
 }
 
@@ -55,7 +55,7 @@ impl StepWork {
 ///
 /// On entry `work.k[0] = f(t, y)`; on exit `work.y_new` is the order-5 solution and
 /// `work.k[6] = f(t + h, y_new)`, which the next step reuses as its `k[0]`. Six evaluations.
-/// With switch buffers ([`StepWork::with_switches`]) the last evaluation also gives the
+/// With switch buffers ([`StepWork::set_switches`]) the last evaluation also gives the
 /// switching functions and their rates at `y_new`.
 ///
 /// Each stage argument is `y + h * (a_s1 k_1 + ... )` written out for its number of terms, as

@@ -24,9 +24,6 @@ pub struct StiffnessDetector {
     limit: f64,
     positive: u32,
     negative: u32,
-    /// The smallest multiple of `interval` above the count at which [`Self::due`] last
-    /// divided (0 before its first call).
-    next_multiple: u64,
 }
 
 impl StiffnessDetector {
@@ -42,7 +39,6 @@ impl StiffnessDetector {
             limit,
             positive: 0,
             negative: 0,
-            next_multiple: 0,
         }
     }
 
@@ -52,19 +48,8 @@ impl StiffnessDetector {
     }
 
     /// Whether the test should run after the `n_accepted`-th accepted step.
-    ///
-    /// `n_accepted` must not decrease from one call to the next (it counts the run's accepted
-    /// steps): the remainder is taken only when the count reaches the next multiple of the
-    /// interval, not on every step (a division, on the path of every accepted step).
-    pub fn due(&mut self, n_accepted: u64) -> bool {
-        if self.interval == 0 {
-            return false;
-        }
-        if n_accepted >= self.next_multiple {
-            self.next_multiple = (n_accepted / self.interval + 1) * self.interval;
-            return n_accepted % self.interval == 0 || self.positive > 0;
-        }
-        self.positive > 0
+    pub fn due(&self, n_accepted: u64) -> bool {
+        self.interval > 0 && (n_accepted % self.interval == 0 || self.positive > 0)
     }
 
     /// Runs the test; returns `true` when the problem has just been found stiff.
@@ -189,28 +174,4 @@ pub fn dominant_modulus(
         v.copy_from_slice(w);
     }
     rho.is_finite().then_some(rho)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `due` against its definition, `n % interval == 0 || positive > 0`, over counts that
-    /// grow by one and by jumps (a detector made afresh mid-run, a resumed phase), with the
-    /// suspicion on and off.
-    #[test]
-    fn due_is_the_remainder_test() {
-        for interval in [1u64, 3, 7, 1000] {
-            let mut det = StiffnessDetector::with_limit(interval, STABILITY_LIMIT);
-            let mut n = 5u64;
-            for step in 0..5000u64 {
-                n += if step % 97 == 0 { 13 } else { 1 };
-                // Positive tests now and then, so that `positive > 0` for a few calls.
-                det.record(if step % 211 < 3 { 10.0 } else { 0.0 });
-                let expected = n % interval == 0 || det.positive > 0;
-                assert_eq!(det.due(n), expected, "interval {interval}, n {n}");
-            }
-        }
-        assert!(!StiffnessDetector::new(0).due(1000));
-    }
 }
