@@ -27,6 +27,7 @@ pub mod crossing;
 pub mod dual;
 pub mod energy;
 pub mod equilibrium;
+pub mod f64x2;
 pub mod forces;
 pub mod jacobian;
 pub mod mode;

@@ -24,6 +24,7 @@
 //! 60-digit arithmetic by `tests/model_tanh.rs`. Only `+`, `-`, `*` and `/` are used (no fused
 //! multiply-add, as in `trig.rs`), so the results are the same bits on every target.
 
+use super::f64x2::F64x2;
 use super::trig::ROUNDER;
 
 /// `ln 2 = LN2_HI + LN2_LO`: its first 32 significant bits (the low 21 bits of the `f64` are
@@ -80,17 +81,18 @@ pub fn tanh_over(x: f64, d: f64) -> f64 {
 
 /// [`tanh_over`] of two arguments at once, the same bits lane by lane: both blocks' friction
 /// laws in one evaluation of Eq. (1). Where both lanes are below saturation (a stick phase)
-/// the kernel runs on both as two-lane vector operations: one chain of vector operations and
-/// one division instead of two of each. Otherwise each lane by itself, as [`tanh_over`]: in
-/// slip the pair would tie the two blocks' quotients into one vector division, which then
-/// waits for both (the evaluation's latency rose by 6 ns in a chained benchmark).
+/// the kernel runs on both as two-lane vector operations ([`F64x2`]): one chain of vector
+/// operations and one division instead of two of each. Otherwise each lane by itself, as
+/// [`tanh_over`]: in slip the pair would tie the two blocks' quotients into one vector
+/// division, which then waits for both (the evaluation's latency rose by 6 ns in a chained
+/// benchmark).
 #[inline(always)]
 pub fn tanh_over2(x: [f64; 2], d: [f64; 2]) -> [f64; 2] {
     if x[0].abs() >= TANH_SATURATED || x[1].abs() >= TANH_SATURATED {
         return [tanh_over(x[0], d[0]), tanh_over(x[1], d[1])];
     }
-    let em = expm1_2abs(x);
-    [quotient(em[0], x[0], d[0]), quotient(em[1], x[1], d[1])]
+    let x = F64x2::new(x[0], x[1]);
+    quotient(expm1_2abs(x), x, F64x2::new(d[0], d[1])).to_array()
 }
 
 /// `tanh(x) / d` for `|x| < TANH_SATURATED` as `e / ((e + 2) d)`, `e = expm1(2|x|)`, the sign of
@@ -100,13 +102,13 @@ pub fn tanh_over2(x: [f64; 2], d: [f64; 2]) -> [f64; 2] {
 /// queue for. Within 4 ulp of `tanh(x) / d` correctly rounded (`tests/model_tanh.rs`).
 #[inline(always)]
 pub fn tanh_over_below(x: f64, d: f64) -> f64 {
-    let [em] = expm1_2abs([x]);
-    quotient(em, x, d)
+    let x = F64x2::splat(x);
+    quotient(expm1_2abs(x), x, F64x2::splat(d)).first()
 }
 
 /// `tanh(x) / d = e / ((e + 2) d)` from `e = expm1(2|x|)`, with the sign of `x`.
 #[inline(always)]
-fn quotient(em: f64, x: f64, d: f64) -> f64 {
+fn quotient(em: F64x2, x: F64x2, d: F64x2) -> F64x2 {
     (em / ((em + 2.0) * d)).copysign(x)
 }
 
@@ -114,51 +116,47 @@ fn quotient(em: f64, x: f64, d: f64) -> f64 {
 /// arguments (`+-1`). NaN gives NaN, and signed zeros keep their sign.
 #[inline(always)]
 pub fn tanh_below(x: f64) -> f64 {
-    let [em] = expm1_2abs([x]);
-    (em / (em + 2.0)).copysign(x)
+    let x = F64x2::splat(x);
+    let em = expm1_2abs(x);
+    (em / (em + 2.0)).copysign(x).first()
 }
 
-/// `expm1(2 |x|)` for `|x| < 354`, for each of `L` arguments. Written once for any number of
-/// lanes, so that the single kernel and the pair of [`tanh_over2`] (which the compiler runs as
-/// two-lane vector operations) are the same operations.
+/// `expm1(2 |x|)` of each lane, for `|x| < 354`. One kernel for the single argument (in both
+/// lanes) and the pair of [`tanh_over2`], so that they are the same operations.
 #[inline(always)]
-fn expm1_2abs<const L: usize>(x: [f64; L]) -> [f64; L] {
-    let y = lanes::<L>(|l| x[l].abs() + x[l].abs());
-    // k = round(y / ln 2); y >= 0 is far below 2^51.
-    let kf = lanes::<L>(|l| (y[l] * INV_LN2 + ROUNDER) - ROUNDER);
-    let r = lanes::<L>(|l| (y[l] - kf[l] * LN2_HI) - kf[l] * LN2_LO);
+fn expm1_2abs(x: F64x2) -> F64x2 {
+    let y = x.abs() + x.abs();
+    // k = round(y / ln 2); y >= 0 is far below 2^51, so adding ROUNDER leaves k in the low bits
+    // of the sum's mantissa.
+    let shifted = y * INV_LN2 + ROUNDER;
+    let kf = shifted - ROUNDER;
+    let r = (y - kf * LN2_HI) - kf * LN2_LO;
     let em_r = expm1_reduced(r);
-    // 2^k from its exponent bits; k is a small non-negative integer here.
-    let scale = lanes::<L>(|l| f64::from_bits(((kf[l] as i64 + 1023) as u64) << 52));
-    lanes::<L>(|l| scale[l] * em_r[l] + (scale[l] - 1.0))
+    // 2^k from its exponent bits, `k + 1023` shifted into the exponent field. The integer is
+    // read off the mantissa rather than converted from `kf`: there is no vector conversion of
+    // a double to a 64-bit integer before AVX-512, and `as i64` (saturating, NaN to 0) costs a
+    // compare and two selects. The shift drops every bit above the low 12, and
+    // `k + 1023 < 2^11` for `y < 708`.
+    let scale = shifted.bits_add_shl::<52>(1023);
+    scale * em_r + (scale - 1.0)
 }
 
-/// `expm1 r` for `|r| <= ln(2)/2`: `r + r^2 q(r)` with the degree-11 polynomial `q` in Estrin's
-/// scheme, for each of `L` arguments.
+/// `expm1 r` of each lane, for `|r| <= ln(2)/2`: `r + r^2 q(r)` with the degree-11 polynomial
+/// `q` in Estrin's scheme.
 #[inline(always)]
-fn expm1_reduced<const L: usize>(r: [f64; L]) -> [f64; L] {
-    let r2 = lanes::<L>(|l| r[l] * r[l]);
-    let r4 = lanes::<L>(|l| r2[l] * r2[l]);
-    let r8 = lanes::<L>(|l| r4[l] * r4[l]);
-    let p01 = lanes::<L>(|l| C[0] + C[1] * r[l]);
-    let p23 = lanes::<L>(|l| C[2] + C[3] * r[l]);
-    let p45 = lanes::<L>(|l| C[4] + C[5] * r[l]);
-    let p67 = lanes::<L>(|l| C[6] + C[7] * r[l]);
-    let p89 = lanes::<L>(|l| C[8] + C[9] * r[l]);
-    let p1011 = lanes::<L>(|l| C[10] + C[11] * r[l]);
-    let q03 = lanes::<L>(|l| p01[l] + p23[l] * r2[l]);
-    let q47 = lanes::<L>(|l| p45[l] + p67[l] * r2[l]);
-    let q811 = lanes::<L>(|l| p89[l] + p1011[l] * r2[l]);
-    let q = lanes::<L>(|l| (q03[l] + q47[l] * r4[l]) + q811[l] * r8[l]);
-    lanes::<L>(|l| r[l] + r2[l] * q[l])
-}
-
-/// `[f(0), f(1), ..., f(L - 1)]`: one operation written once for every lane.
-#[inline(always)]
-fn lanes<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
-    let mut out = [0.0; L];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = f(l);
-    }
-    out
+fn expm1_reduced(r: F64x2) -> F64x2 {
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = C[0] + r * C[1];
+    let p23 = C[2] + r * C[3];
+    let p45 = C[4] + r * C[5];
+    let p67 = C[6] + r * C[7];
+    let p89 = C[8] + r * C[9];
+    let p1011 = C[10] + r * C[11];
+    let q03 = p01 + p23 * r2;
+    let q47 = p45 + p67 * r2;
+    let q811 = p89 + p1011 * r2;
+    let q = (q03 + q47 * r4) + q811 * r8;
+    r + r2 * q
 }

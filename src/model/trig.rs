@@ -32,6 +32,8 @@
 
 use std::f64::consts::FRAC_2_PI;
 
+use super::f64x2::F64x2;
+
 /// Beyond this `|x|` the C library reduces the argument. The three-part reduction is exact in
 /// its first two products while `n < 2^20` (the bits the 33-bit parts of `pi/2` leave), that is
 /// up to `|x| ~ 1.6e6`; the margin keeps the last part's error far below an ulp of `r`.
@@ -91,7 +93,9 @@ pub fn sin_cos2(a: f64, b: f64) -> [(f64, f64); 2] {
     if !(a.abs() <= REDUCTION_LIMIT && b.abs() <= REDUCTION_LIMIT) {
         return pair_slow(a, b);
     }
-    [reduced(a), reduced(b)]
+    let (sin, cos) = reduced2(F64x2::new(a, b));
+    let ([sa, sb], [ca, cb]) = (sin.to_array(), cos.to_array());
+    [(sa, ca), (sb, cb)]
 }
 
 /// [`sin_cos2`] when an angle is out of range: each through [`sin_cos`].
@@ -114,33 +118,45 @@ fn library(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 
-/// The reduction and polynomials, for `|x| <= REDUCTION_LIMIT`.
+/// The reduction and polynomials, for `|x| <= REDUCTION_LIMIT`: [`reduced2`] with the argument
+/// in both lanes.
 #[inline(always)]
 fn reduced(x: f64) -> (f64, f64) {
+    let (s, c) = reduced2(F64x2::splat(x));
+    (s.first(), c.first())
+}
+
+/// `(sin, cos)` of each lane, for `|x| <= REDUCTION_LIMIT`. One kernel for the single angle and
+/// the pair of [`sin_cos2`], which runs as two-lane vector operations ([`F64x2`]) with the bits
+/// of two single calls.
+#[inline(always)]
+fn reduced2(x: F64x2) -> (F64x2, F64x2) {
     let shifted = x * FRAC_2_PI + ROUNDER;
-    let q = shifted.to_bits();
     let n = shifted - ROUNDER;
     // n PIO2_1 and n PIO2_2 are exact (|n| < 2^17), x - n PIO2_1 is exact (Sterbenz).
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = (S[0] + S[1] * z)
-        + z2 * (S[2] + S[3] * z)
-        + z4 * ((S[4] + S[5] * z) + z2 * (S[6] + S[7] * z));
-    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
+    let ps = (S[0] + z * S[1])
+        + z2 * (S[2] + z * S[3])
+        + z4 * ((S[4] + z * S[5]) + z2 * (S[6] + z * S[7]));
+    let pc = (C[0] + z * C[1]) + z2 * (C[2] + z * C[3]) + z4 * ((C[4] + z * C[5]) + z2 * C[6]);
     // Below 2^-27 the correction r^3/6 is under half an ulp of r: sin r = r, which also keeps
     // the sign of a zero (the correction term would turn -0 into +0).
-    let s = if r.abs() < TINY { r } else { r + r * z * ps };
-    let c = (1.0 - 0.5 * z) + z2 * pc;
+    let s = r.abs().select_lt(F64x2::splat(TINY), r, r + r * z * ps);
+    let c = (1.0 - z * 0.5) + z2 * pc;
     // The low bits of the shifted value are n mod 4 (two's complement, as 2^51 = 0 mod 4).
-    let (sin_r, cos_r) = if q & 1 == 0 { (s, c) } else { (c, s) };
     // sin(x) = sin r, cos r, -sin r, -cos r and cos(x) = cos r, -sin r, -cos r, sin r for
-    // n mod 4 = 0, 1, 2, 3: the sign of sin flips for n mod 4 in {2, 3}, of cos in {1, 2}.
-    let sin_sign = (q & 2) << 62;
-    let cos_sign = (q.wrapping_add(1) & 2) << 62;
-    (
-        f64::from_bits(sin_r.to_bits() ^ sin_sign),
-        f64::from_bits(cos_r.to_bits() ^ cos_sign),
-    )
+    // n mod 4 = 0, 1, 2, 3: the two swap for odd n; the sign of sin flips for n mod 4 in
+    // {2, 3} (bit 1 of n), of cos in {1, 2} (bit 1 of n + 1), moved to the sign bit.
+    let odd = shifted.and_bits(1);
+    let sin_r = F64x2::select_odd(odd, c, s);
+    let cos_r = F64x2::select_odd(odd, s, c);
+    let sin_sign = shifted.and_bits(2).bits_add_shl::<62>(0);
+    let cos_sign = shifted
+        .bits_add_shl::<0>(1)
+        .and_bits(2)
+        .bits_add_shl::<62>(0);
+    (sin_r.xor(sin_sign), cos_r.xor(cos_sign))
 }
