@@ -21,8 +21,8 @@
 use std::arch::x86_64::{
     __m128d, _mm_add_epi64, _mm_add_pd, _mm_and_pd, _mm_andnot_pd, _mm_castpd_si128,
     _mm_castsi128_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_div_pd, _mm_mul_pd, _mm_or_pd,
-    _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_slli_epi64, _mm_sqrt_pd, _mm_sub_pd,
-    _mm_unpackhi_pd, _mm_xor_pd,
+    _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_setzero_si128, _mm_slli_epi64, _mm_sqrt_pd,
+    _mm_sub_epi64, _mm_sub_pd, _mm_unpackhi_pd, _mm_xor_pd,
 };
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -104,9 +104,9 @@ impl F64x2 {
     /// of each lane at the lane's lowest bit and nothing else (see [`F64x2::and_bits`]).
     #[inline(always)]
     pub fn select_odd(mask: F64x2, then: F64x2, other: F64x2) -> F64x2 {
-        // 0 or 1 as integers; 0 - 1 is all ones, 0 - 0 is zero, after the negation below.
-        let ones = sse2!(_mm_castsi128_pd(std::arch::x86_64::_mm_sub_epi64(
-            std::arch::x86_64::_mm_setzero_si128(),
+        // The lanes' bit 0 as integers 0 or 1; negated, all zeros or all ones: a lane mask.
+        let ones = sse2!(_mm_castsi128_pd(_mm_sub_epi64(
+            _mm_setzero_si128(),
             _mm_castpd_si128(mask.0)
         )));
         F64x2(sse2!(_mm_or_pd(
