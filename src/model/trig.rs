@@ -3,8 +3,9 @@
 //!
 //! [`sin_cos2`] gives both angles of an evaluation inline, where their dependency chains
 //! (reduction, polynomials, quadrant) overlap in the out-of-order core with each other and with
-//! the rest of the right-hand side. The compiler keeps the code scalar (perf annotate shows
-//! `vmulsd`): the gain is the inlining and the overlap, not SIMD.
+//! the rest of the right-hand side. The pair runs as two-lane vector operations ([`F64x2`]):
+//! written on scalars the compiler kept it scalar, and written on arrays it vectorised across
+//! the terms of one polynomial instead of across the two angles.
 //!
 //! Every evaluation of Eq. (1)-(4) needs `sin phi_i` and `cos phi_i` of both pendulums (the
 //! bob positions of Eq. (4), the spring forces `Q_i`). Two calls of the C library's `sincos`
