@@ -94,7 +94,7 @@ pub struct LyapunovResult {
     pub n_renorm: u64,
     /// Intervals redone shorter because the spread was too large.
     pub n_redone: u64,
-    /// Intervals accepted with a spread above `max_spread` after [`MAX_REDO`] shortenings,
+    /// Intervals accepted with a spread above `max_spread` after `MAX_REDO` shortenings,
     /// in which the smallest exponents are not resolved (0 in a well-posed run).
     pub n_unresolved: u64,
     /// Work of all integrations together.

@@ -513,7 +513,7 @@ impl System for Reduced {
         self.model.rhs_tanh(y, dydt);
     }
 
-    /// The normal forces of the blocks in [`Reduced::switch_sides`]: Eq. (2) switches their
+    /// The normal forces of the blocks in `Reduced::switch_sides`: Eq. (2) switches their
     /// friction at `N_i = 0`.
     fn n_switches(&self) -> usize {
         self.switch_sides.len()

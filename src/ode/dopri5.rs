@@ -2,7 +2,7 @@
 //! `step.rs`, with the quartic dense output of `dense.rs`, PI step control and the stiffness test
 //! of Hairer's `dopri5.f` (HNW I, Sec. II.4-II.6; HNW II, Sec. IV.2).
 //!
-//! Only the glue to the [`Stepper`] interface lives here. The step sequence is exactly that of
+//! Only the glue to the `Stepper` interface lives here. The step sequence is exactly that of
 //! `dopri5.f` (`tests/dopri5_reference.rs` pins it): one evaluation per step saved by FSAL, the
 //! stiffness test comparing `f` at `y_new` with `f` at the argument of the sixth stage.
 

@@ -133,7 +133,7 @@ fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 const POWER_ITERATIONS: usize = 4;
 
 /// The tangent form of Hairer's estimate: `|h| |J v| / |v|` with the exact Jacobian `jac`
-/// (row-major `n x n`) after [`POWER_ITERATIONS`] power iterations from `v` (overwritten; `w` is
+/// (row-major `n x n`) after `POWER_ITERATIONS` power iterations from `v` (overwritten; `w` is
 /// scratch of the same length). `v` should be a difference of two derivatives of the step (for
 /// DOPRI5 `f(t + h, y_new) - f(t, y)`), rich in the stiff directions as Hairer's stage
 /// difference is.

@@ -5,7 +5,7 @@
 //! * [`tableau`] (and [`coefficients`]): the method as data, with its structural validation;
 //! * [`step`]: the twelve stages, the combined error estimate, the three dense-output stages;
 //! * [`dense`]: the interpolant of a step (`CONTD8`), built lazily;
-//! * this file: the glue to the driver ([`crate::ode::stepper::Stepper`]).
+//! * this file: the glue to the driver (`crate::ode::stepper::Stepper`).
 //!
 //! Per accepted step DOP853 makes 12 evaluations (11 stages and `f(t + h, y_new)`, which the
 //! next step reuses), per rejected one 11, plus 3 for the dense output of the steps where a

@@ -1,15 +1,15 @@
 //! RODAS: the L-stable, stiffly accurate Rosenbrock method of order 4(3) with a dense output of
 //! order 3 of Hairer & Wanner's `rodas.f` (HNW II, Sec. IV.7 and VI.4), for stiff problems, and
 //! Steinebach's Rodas5P of order 5(4) with a dense output of order 4, the same kind of method
-//! with two more stages, for tighter tolerances. One stepper runs both ([`Rodas`] over a
-//! [`Variant`]).
+//! with two more stages, for tighter tolerances. One stepper runs both (`Rodas` over a
+//! `Variant`).
 //!
 //! * [`tableau`]: the methods as data (transformed form), with their structural validation;
 //! * [`step`]: the stages of one step, [`linalg`]: the LU of `W = I/(h gamma) - J`;
 //! * [`jacobian`]: `J` and `f_t`, exact from the system or by forward differences;
 //! * [`dense`]: the interpolant of a step (`CONTRO`);
 //! * [`controller`]: `rodas.f`'s step control (Gustafsson's predictive controller);
-//! * this file: the glue to the driver ([`crate::ode::stepper::Stepper`]).
+//! * this file: the glue to the driver (`crate::ode::stepper::Stepper`).
 //!
 //! A Rosenbrock method solves linear systems instead of nonlinear ones: no Newton iteration, so
 //! no convergence failures, and L-stability makes the stiff friction of the paper's stick phases
