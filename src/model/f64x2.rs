@@ -12,10 +12,11 @@
 //! is part of the x86_64 baseline, so this holds on every x86_64 target; with `target-cpu=native`
 //! the compiler emits the same operations in their AVX encoding. Written with arrays instead,
 //! the compiler vectorised the kernels across the terms of one lane's polynomial rather than
-//! across the two lanes (about 110 instructions for the pair of `tanh` kernels where 45 do,
-//! `objdump`, 2026-12-23). Elsewhere the type is a `[f64; 2]` with the same operations lane by
-//! lane. `RUSTFLAGS="--cfg stickslip_portable"` selects that version on x86_64 too, so that it
-//! is tested here (`.ci/run`).
+//! across the two lanes: the pair path of `tanh::tanh_over2`, saturation tests included, took 123
+//! instructions on arrays and takes 60 on `F64x2` (`objdump`, 2026-12-23; the 60 also count
+//! `tanh.rs` reading `2^k` off the mantissa). Elsewhere the type is a `[f64; 2]` with the same
+//! operations lane by lane. `RUSTFLAGS="--cfg stickslip_portable"` selects that version on
+//! x86_64 too, so that it is tested here (`.ci/run`).
 
 #[cfg(all(target_arch = "x86_64", not(stickslip_portable)))]
 use std::arch::x86_64::{
