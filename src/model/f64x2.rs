@@ -84,13 +84,20 @@ impl F64x2 {
     pub fn xor(self, other: F64x2) -> F64x2 {
         F64x2(sse2!(_mm_xor_pd(self.0, other.0)))
     }
-    /// Each lane's bits, as a 64-bit integer, plus `k` (wrapping), then shifted left by `S`.
+    /// Each lane's bits, as a 64-bit integer, plus `k` (wrapping).
     #[inline(always)]
-    pub fn bits_add_shl<const S: i32>(self, k: u64) -> F64x2 {
-        F64x2(sse2!(_mm_castsi128_pd(_mm_slli_epi64::<S>(_mm_add_epi64(
+    pub fn bits_add(self, k: u64) -> F64x2 {
+        F64x2(sse2!(_mm_castsi128_pd(_mm_add_epi64(
             _mm_castpd_si128(self.0),
             _mm_set1_epi64x(k as i64)
-        )))))
+        ))))
+    }
+    /// Each lane's bits, as a 64-bit integer, shifted left by `S`.
+    #[inline(always)]
+    pub fn bits_shl<const S: i32>(self) -> F64x2 {
+        F64x2(sse2!(_mm_castsi128_pd(_mm_slli_epi64::<S>(
+            _mm_castpd_si128(self.0)
+        ))))
     }
     /// Per lane, `if self < bound { then } else { other }` (false for NaN).
     #[inline(always)]
@@ -174,10 +181,15 @@ impl F64x2 {
     pub fn xor(self, other: F64x2) -> F64x2 {
         self.zip(other, |a, b| f64::from_bits(a.to_bits() ^ b.to_bits()))
     }
-    /// Each lane's bits, as a 64-bit integer, plus `k` (wrapping), then shifted left by `S`.
+    /// Each lane's bits, as a 64-bit integer, plus `k` (wrapping).
     #[inline(always)]
-    pub fn bits_add_shl<const S: i32>(self, k: u64) -> F64x2 {
-        self.map(|v| f64::from_bits(v.to_bits().wrapping_add(k) << S))
+    pub fn bits_add(self, k: u64) -> F64x2 {
+        self.map(|v| f64::from_bits(v.to_bits().wrapping_add(k)))
+    }
+    /// Each lane's bits, as a 64-bit integer, shifted left by `S`.
+    #[inline(always)]
+    pub fn bits_shl<const S: i32>(self) -> F64x2 {
+        self.map(|v| f64::from_bits(v.to_bits() << S))
     }
     /// Per lane, `if self < bound { then } else { other }` (false for NaN).
     #[inline(always)]
@@ -250,76 +262,37 @@ impl F64x2 {
 /// The sign bit of an `f64`.
 const SIGN: u64 = 1 << 63;
 
-impl Add for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn add(self, o: F64x2) -> F64x2 {
-        self.add_(o)
-    }
+/// `F64x2 op F64x2`, `F64x2 op f64` and `f64 op F64x2` for one operator, the scalar side in
+/// both lanes.
+macro_rules! operator {
+    ($trait:ident, $method:ident, $lanes:ident) => {
+        impl $trait for F64x2 {
+            type Output = F64x2;
+            #[inline(always)]
+            fn $method(self, o: F64x2) -> F64x2 {
+                self.$lanes(o)
+            }
+        }
+        impl $trait<f64> for F64x2 {
+            type Output = F64x2;
+            #[inline(always)]
+            fn $method(self, o: f64) -> F64x2 {
+                self.$lanes(F64x2::splat(o))
+            }
+        }
+        impl $trait<F64x2> for f64 {
+            type Output = F64x2;
+            #[inline(always)]
+            fn $method(self, o: F64x2) -> F64x2 {
+                F64x2::splat(self).$lanes(o)
+            }
+        }
+    };
 }
-impl Sub for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn sub(self, o: F64x2) -> F64x2 {
-        self.sub_(o)
-    }
-}
-impl Mul for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn mul(self, o: F64x2) -> F64x2 {
-        self.mul_(o)
-    }
-}
-impl Div for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn div(self, o: F64x2) -> F64x2 {
-        self.div_(o)
-    }
-}
-impl Add<f64> for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn add(self, o: f64) -> F64x2 {
-        self.add_(F64x2::splat(o))
-    }
-}
-impl Sub<f64> for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn sub(self, o: f64) -> F64x2 {
-        self.sub_(F64x2::splat(o))
-    }
-}
-impl Mul<f64> for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn mul(self, o: f64) -> F64x2 {
-        self.mul_(F64x2::splat(o))
-    }
-}
-impl Add<F64x2> for f64 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn add(self, o: F64x2) -> F64x2 {
-        F64x2::splat(self).add_(o)
-    }
-}
-impl Sub<F64x2> for f64 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn sub(self, o: F64x2) -> F64x2 {
-        F64x2::splat(self).sub_(o)
-    }
-}
-impl Mul<F64x2> for f64 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn mul(self, o: F64x2) -> F64x2 {
-        F64x2::splat(self).mul_(o)
-    }
-}
+operator!(Add, add, add_);
+operator!(Sub, sub, sub_);
+operator!(Mul, mul, mul_);
+operator!(Div, div, div_);
 impl Neg for F64x2 {
     type Output = F64x2;
     #[inline(always)]
@@ -385,6 +358,8 @@ mod tests {
             same(0.5 + x, [0.5 + a, 0.5 + b], "f64 add");
             same(0.5 - x, [0.5 - a, 0.5 - b], "f64 sub");
             same(3.0 * x, [3.0 * a, 3.0 * b], "f64 mul");
+            same(x / 3.0, [a / 3.0, b / 3.0], "div f64");
+            same(3.0 / x, [3.0 / a, 3.0 / b], "f64 div");
             same(-x, [-a, -b], "neg");
             same(x.sqrt(), [a.sqrt(), b.sqrt()], "sqrt");
             same(x.abs(), [a.abs(), b.abs()], "abs");
@@ -422,17 +397,24 @@ mod tests {
                 "xor",
             );
             same(
-                x.bits_add_shl::<52>(1023),
-                [
-                    f(bits(a).wrapping_add(1023) << 52),
-                    f(bits(b).wrapping_add(1023) << 52),
-                ],
-                "add, shift 52",
+                x.bits_add(1023),
+                [f(bits(a).wrapping_add(1023)), f(bits(b).wrapping_add(1023))],
+                "add",
             );
             same(
-                x.bits_add_shl::<0>(1),
-                [f(bits(a).wrapping_add(1)), f(bits(b).wrapping_add(1))],
-                "add, no shift",
+                x.bits_add(u64::MAX),
+                [f(bits(a).wrapping_sub(1)), f(bits(b).wrapping_sub(1))],
+                "add, wrapping",
+            );
+            same(
+                x.bits_shl::<52>(),
+                [f(bits(a) << 52), f(bits(b) << 52)],
+                "shift 52",
+            );
+            same(
+                x.bits_shl::<62>(),
+                [f(bits(a) << 62), f(bits(b) << 62)],
+                "shift 62",
             );
         }
     }

@@ -200,9 +200,9 @@ pub fn kinetic_coefficient<T: Real>(speed: T, mu_st: f64, delta: f64) -> T {
 /// Evaluated as `(N mu_st) (1 / (1 + delta speed))`: the regularised law passes
 /// `N tanh(v_rel / eps)` as `N`, so the event-driven law in slip gives the same bits wherever
 /// `tanh` has saturated to 1. The reciprocal, like the ones of the masses and of `eps` in
-/// [`mod@crate::model::rhs`], depends on the state's speed only and is computed while the normal
-/// force is still being formed: it keeps a division off the end of the dependency chain (the
-/// integrators' steps are bound by the latency of the right-hand side).
+/// [`mod@crate::model::rhs`], depends on the state's speed only and is computed while the
+/// normal force is still being formed: it keeps a division off the end of the dependency chain
+/// (the integrators' steps are bound by the latency of the right-hand side).
 #[inline]
 pub fn kinetic_friction<T: Real>(normal: T, speed: T, mu_st: f64, delta: f64) -> T {
     normal * mu_st * (T::constant(1.0) / (speed * delta + 1.0))

@@ -137,7 +137,7 @@ fn expm1_2abs(x: F64x2) -> F64x2 {
     // a double to a 64-bit integer before AVX-512, and `as i64` (saturating, NaN to 0) costs a
     // compare and two selects. The shift drops every bit above the low 12, and
     // `k + 1023 < 2^11` for `y < 708`.
-    let scale = shifted.bits_add_shl::<52>(1023);
+    let scale = shifted.bits_add(1023).bits_shl::<52>();
     scale * em_r + (scale - 1.0)
 }
 

@@ -154,10 +154,7 @@ fn reduced2(x: F64x2) -> (F64x2, F64x2) {
     let odd = shifted.and_bits(1);
     let sin_r = F64x2::select_odd(odd, c, s);
     let cos_r = F64x2::select_odd(odd, s, c);
-    let sin_sign = shifted.and_bits(2).bits_add_shl::<62>(0);
-    let cos_sign = shifted
-        .bits_add_shl::<0>(1)
-        .and_bits(2)
-        .bits_add_shl::<62>(0);
+    let sin_sign = shifted.and_bits(2).bits_shl::<62>();
+    let cos_sign = shifted.bits_add(1).and_bits(2).bits_shl::<62>();
     (sin_r.xor(sin_sign), cos_r.xor(cos_sign))
 }
